@@ -572,9 +572,12 @@ def evaluate_cmd(
 @app.command("compare")
 @guarded
 def compare_cmd(
-    controllers: str = typer.Option("passive,pid,pdd2", help=f"Comma-separated controllers: {', '.join(CONTROLLERS)}."),
+    controllers: str = typer.Option(",".join(CONTROLLERS),
+                                    help=f"Comma-separated controllers: {', '.join(CONTROLLERS)}."),
     inputs: Optional[list[str]] = typer.Option(None, "--input", help="Input: a class (EM3), road:C@10kmh or a floor "
                                                "CSV; repeatable (default EM3)."),
+    points: int = typer.Option(20, help="Frequencies of the transmissibility curves drawn side by side (0.5-10 Hz, "
+                               "first parameter set; 0: none)."),
     params: Optional[list[str]] = typer.Option(None, "--params", help="Parameter set: a shipped name or a TOML file; "
                                                "repeatable, to compare sets (default paper)."),
     duration: float = typer.Option(180.0, help="Simulated time per run, s (ISO 7096: 180 s)."),
@@ -583,7 +586,8 @@ def compare_cmd(
     accurate: bool = typer.Option(False, "--accurate", help=ACCURATE_HELP),
     as_json: bool = typer.Option(False, "--json", help="Print the comparison as JSON on stdout."),
 ):
-    """Controllers side by side: SEAT value, a_w, VDV, stroke, end stops against air use, air power, valve duty."""
+    """Controllers side by side: SEAT value, a_w, VDV, stroke, end stops against air use, air power, valve duty,
+    and their transmissibility curves."""
     from .study.compare import COLUMNS, compare
 
     ctrls = _controller_list(controllers)
@@ -601,6 +605,8 @@ def compare_cmd(
             raise ps.InputError(f"--params names {src!r} twice")
     for src in sources:  # every set refused here, before any run
         ps.load_params(src)
+    if not (isinstance(points, int) and (points == 0 or 2 <= points <= MAX_POINTS)):
+        raise ps.InputError(f"--points = {points} must be 0 (no curves) or 2 .. {MAX_POINTS}")
     options = _solver_options(accurate)
     _check_out(out_dir)
     start = time.perf_counter()
@@ -608,18 +614,32 @@ def compare_cmd(
         task = bar.add_task("seat runs", total=None)
         cmp = compare(sources, ctrls, specs, duration=duration, seed=seed, options=options,
                       progress=lambda d, n, what: bar.update(task, completed=d, total=n, description=what[:40]))
+        tr = None
+        if points:
+            task2 = bar.add_task("transmissibility", total=None)
+            import numpy as np
+
+            tr = ps.transmissibility(sources[0], ctrls, np.linspace(0.5, 10.0, points), options=options,
+                                     progress=lambda d, n: bar.update(task2, completed=d, total=n))
     status.print(f"compared {len(cmp.rows)} runs of {duration:g} s in {time.perf_counter() - start:.1f} s")
     names = ["compare.csv", "compare.png", "compare.json"]
+    data = cmp.to_json()
+    if tr is not None:
+        names += ["compare_transmissibility.csv", "compare_transmissibility.png"]
+        data["transmissibility"] = tr.summary()
     with _staged(out_dir) as stage:
         cmp.to_dataframe().to_csv(stage / "compare.csv", index=False, float_format="%.8g")
         cmp.plot(stage / "compare.png")
-        (stage / "compare.json").write_text(_dumps(cmp.to_json()) + "\n")
+        if tr is not None:
+            tr.to_dataframe().to_csv(stage / "compare_transmissibility.csv", index=False, float_format="%.10g")
+            tr.plot(path=stage / "compare_transmissibility.png")
+        (stage / "compare.json").write_text(_dumps(data) + "\n")
         _commit(stage, out_dir, names)
     status.print(f"wrote {', '.join(names)} to {out_dir}", soft_wrap=True)
     for r in cmp.rows:
         _flag_note(f"{r['input']} / {r['controller']}" + (f" / {r['params']}" if len(sources) > 1 else ""), r)
     if as_json:
-        sys.stdout.write(_dumps(cmp.to_json()) + "\n")
+        sys.stdout.write(_dumps(data) + "\n")
         return
     cols = [c for c in COLUMNS if c != "params" or len(sources) > 1]
     table = Table(title=f"controllers compared ({duration:g} s per run, seed {seed})")
@@ -628,6 +648,16 @@ def compare_cmd(
     for r in cmp.rows:
         table.add_row(*[Text(_fmt(r[c]) if not isinstance(r[c], float) else f"{r[c]:.4g}") for c in cols])
     out.print(table)
+    if tr is not None:
+        t2 = Table(title=f"transmissibility ({points} frequencies 0.5-10 Hz, {tr.accel_amp:g} m/s^2)")
+        for col in ("controller", "resonance_hz", "peak_transmissibility", "isolation_above_hz", "flagged points"):
+            t2.add_column(col)
+        flagged = tr.flagged()
+        for c in ctrls:
+            iso = tr.isolation_above_hz[c]
+            t2.add_row(c, f"{tr.resonance_hz[c]:.2f}", f"{tr.peak[c]:.3f}", "-" if iso is None else f"{iso:.2f}",
+                       str(len(flagged[c])))
+        out.print(t2)
 
 
 @app.command("damping")

@@ -21,17 +21,31 @@ import numpy as np
 
 from .equilibrium import Equilibrium
 from .excitation import Rest
-from .layout import (X_BODY, X_BODYV, X_CUSH, X_CUSHV, A_QACC, A_URAW, D_MODE, D_ON, D_UHELD, EXC_CONST, N_AUX, N_X, P_EXC_KIND, P_EXC_Z, P_TS, X_CF,
+from .layout import (X_C2, X_C3, X_LEVF, X_LEVI, X_UV, X_UVD, X_BODY, X_BODYV, X_CUSH, X_CUSHV, A_QACC, A_URAW, D_MODE, D_ON, D_UHELD, EXC_CONST, N_AUX, N_X, P_EXC_KIND, P_EXC_Z, P_TS, X_CF,
                      X_CI, X_P, X_T, X_V, X_Y)
 from .model import rhs
 from .params import ParameterSet
 from .solve.record import build_record, initial_state, state_scale
 
 _STATE_NAMES = {X_Y: "y - y0 [m]", X_V: "dy/dt [m/s]", X_P: "p [Pa]", X_T: "T [K]", X_CI: "PID integral [Pa s]",
-                X_CF: "PID pressure filter [Pa]",
+                X_CF: "PID pressure filter - p_eq [Pa]",
                 X_CUSH: "cushion compression [m]", X_CUSHV: "cushion compression rate [m/s]",
                 X_BODY: "body mass relative to the seat contact [m]",
-                X_BODYV: "body mass relative velocity [m/s]"}
+                X_BODYV: "body mass relative velocity [m/s]", X_C2: "observer p - p_eq [Pa]",
+                X_C3: "observer T - T_eq [K]", X_LEVF: "levelling filter y_f - y0 [m]",
+                X_LEVI: "levelling integral [m s]", X_UV: "valve spool [V]", X_UVD: "valve spool rate [V/s]"}
+_CTRL_NAMES = {"skyhook": ("velocity filter w1 [m]", "absolute velocity estimate [m/s]"),
+               "selftuning": ("velocity filter w1 [m]", "absolute velocity estimate [m/s]"),
+               "lqr": ("observer y - y0 [m]", "observer dy/dt [m/s]")}
+
+
+def controller_states(params, controller: str) -> list[int]:
+    """The state indices of ``controller`` (and of the levelling loop when it is on) in the kernel's x."""
+    own = {"pid": [X_CI, X_CF], "skyhook": [X_CI, X_CF], "selftuning": [X_CI, X_CF],
+           "lqr": [X_CI, X_CF, X_C2]}.get(controller, [])
+    if controller != "passive" and params.levelling.mode == "on":
+        own = own + [X_LEVF] + ([X_LEVI] if controller != "pdd2" else [])  # PDD2's loop has no integral
+    return own
 
 
 @dataclass(frozen=True)
@@ -152,12 +166,20 @@ class _Setup:
         plant = [X_Y, X_V, X_P, X_T] + ([X_CUSH, X_CUSHV] if op.model in ("cushion", "biodynamic") else [])
         if op.model == "biodynamic" and op.body_moving_fraction > 0.0:
             plant += [X_BODY, X_BODYV]
+        vd = params.control.valve_dynamics
+        plant += [X_UV] if vd == "first-order" else [X_UV, X_UVD] if vd == "second-order" else []
         self.params, self.controller, self.eq, self.rel_step = params, controller, eq, rel_step
         self.rec, self.x0, self.d0, self.u0 = rec, x0, d0, params.valve.u_closed
         self.plant = plant
-        self.ctrl = [X_CI, X_CF] if controller == "pid" else []
+        self.ctrl = controller_states(params, controller)
+        if controller == "selftuning":  # frozen at the nominal model: the gains of its first sample
+            from .control.selftuning import selftuning_init
+
+            selftuning_init(d0, rec)
+            rec[P_TS] = 0.0  # and continuous, reading the live signals
         self.idx = plant + self.ctrl
-        self.scale = np.concatenate([state_scale(params, eq), np.ones(N_X)])
+        self.scale = np.concatenate([state_scale(params, eq, controller), np.ones(N_X)])
+        self.scale[self.scale == 0.0] = 1.0  # (step sizes of the Jacobian only)
         self.dx = np.empty(N_X)
         self.aux = np.empty(N_AUX)
         self.held = rec.copy()
@@ -165,7 +187,10 @@ class _Setup:
 
     @property
     def states(self) -> tuple[str, ...]:
-        return tuple(_STATE_NAMES[i] for i in self.idx)
+        names = dict(_STATE_NAMES)
+        if self.controller in _CTRL_NAMES:
+            names[X_CI], names[X_CF] = _CTRL_NAMES[self.controller]
+        return tuple(names[i] for i in self.idx)
 
     def plant_f(self, x, a, u):
         self.held[P_EXC_Z] = a
@@ -238,6 +263,22 @@ def _plant_part(s: _Setup, kink: str) -> _PlantPart:
     bu_sup = (s.plant_f(x0, 0.0, u0 + hu)[0] - f0) / hu
     bu_exh = (f0 - s.plant_f(x0, 0.0, u0 - hu)[0]) / hu
     ip = s.plant.index(X_P)
+    if X_UV in s.plant:
+        # with valve dynamics the kink sits at the spool's closed position: that column one-sidedly, weighted
+        j = s.plant.index(X_UV)
+        h = 1e-4
+        xp, xm = x0.copy(), x0.copy()
+        xp[X_UV] += h
+        xm[X_UV] -= h
+        f0, q0 = s.plant_f(x0, 0.0, u0)
+        (fp, qp), (fm, qm) = s.plant_f(xp, 0.0, u0), s.plant_f(xm, 0.0, u0)
+        col_sup, col_exh = (fp - f0) / h, (f0 - fm) / h
+        ratio = col_sup[ip] / col_exh[ip] if col_exh[ip] != 0 else 1.0
+        w = kink_gain_weight(ratio, kink)
+        App[:, j] = w * col_sup + (1 - w) * col_exh
+        Cp[j] = w * (qp - q0) / h + (1 - w) * (q0 - qm) / h
+        Bu = bu_sup  # the command drives the spool's dynamics, which have no kink
+        return _PlantPart(App, Bpa, Cp, Da, Bu, w, float(ratio))
     ratio = bu_sup[ip] / bu_exh[ip] if bu_exh[ip] != 0 else 1.0
     w = kink_gain_weight(ratio, kink)
     Bu = w * bu_sup + (1 - w) * bu_exh

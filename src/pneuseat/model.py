@@ -9,10 +9,16 @@ import math
 
 from numba import njit
 
+from .control.levelling import levelling_command, levelling_rates, levelling_setpoint
+from .control.lqr import lqr_command, lqr_observer_rates
+from .control.measure import measured
 from .control.pdd2 import pdd2_command
 from .control.pid import pid_command, pid_rates
+from .control.selftuning import selftuning_command
+from .control.skyhook import skyhook_command, velocity_filter_rates
 from .excitation.floor import floor_motion, sine_floor_sc
-from .layout import (A_BODYACC, A_FCUSH, A_FRAMEACC, P_BFRAC, P_BW0, P_BZETA, X_BODY, X_BODYV, P_CCUSH, P_CUSHION, P_KCUSH, P_MFRAME, X_CUSH, X_CUSHV, A_COSWT, A_SINWT, P_EXC_RAMP, P_EXC_Z, P_BCRIT, P_PSIC, P_PSILAM, A_YACC_BREAK, D_VSEG, VSEG_NONE, A_CONTACT, A_F, A_FFS, A_FHOLD, A_FSEAT, A_FSTOP, A_FT, A_MDOT_EXH, A_MDOT_IN, A_MDOT_OUT,
+from .layout import (A_MHAT, A_UV, CTRL_LQR, CTRL_PASSIVE, CTRL_SELFTUNING, CTRL_SKYHOOK, P_MASS, P_PSET, P_SKY_WH,
+                     P_VDYN, X_C2, X_C3, X_LEVF, X_LEVI, X_UV, X_UVD, A_BODYACC, A_FCUSH, A_FRAMEACC, P_BFRAC, P_BW0, P_BZETA, X_BODY, X_BODYV, P_CCUSH, P_CUSHION, P_KCUSH, P_MFRAME, X_CUSH, X_CUSHV, A_COSWT, A_SINWT, P_EXC_RAMP, P_EXC_Z, P_BCRIT, P_PSIC, P_PSILAM, A_YACC_BREAK, D_VSEG, VSEG_NONE, A_CONTACT, A_F, A_FFS, A_FHOLD, A_FSEAT, A_FSTOP, A_FT, A_MDOT_EXH, A_MDOT_IN, A_MDOT_OUT,
                      A_MDOT_SUP, A_QACC, A_S, A_SDOT, A_U, A_URAW, A_VOL, A_YACC, A_Z, A_ZACC, A_ZVEL, CTRL_PDD2, EXC_SINE, P_EXC_KIND, P_EXC_W, X_HC, X_HS, X_QQ, X_YI,
                      CTRL_PID, D_MASS, D_MODE, D_ON, D_UHELD, P_AREA, P_BB, P_BK, P_BLEN, P_CTRL, P_DVS, P_FC0,
                      P_FFS0, P_FRIC_LITERAL, P_FSIGN_LITERAL, P_GACC, P_HWALL, P_KAPPA, P_KIND, P_KPC, P_KPS, P_L,
@@ -25,6 +31,7 @@ from .physics.chamber import chamber_volume, pressure_rate, temperature_rate, wa
 from .physics.friction import literal_karnopp, seal_friction_force
 from .physics.kinematics import cylinder_length, friction_factor, lever_ratio
 from .physics.orifice import port_flow_fast
+from .physics.spool import spool_rates
 from .physics.valve import flow_areas, region_areas
 
 
@@ -147,14 +154,26 @@ def mechanics(t, x, d, P, aux):
 
 @njit(cache=True, inline="always")
 def controller_command(x, d, P, aux):
-    """Unsaturated command of the selected controller from the measured signals (valve closed when off)."""
+    """Unsaturated command of the selected controller from the measured signals (valve closed when off).
+
+    The measurements are live, or the held (noisy) samples of a sampled controller (:func:`.control.measure.
+    measured`); the levelling loop, when on, adds its term (or moves a pressure PID's set-point).
+    """
     code = int(P[P_CTRL])
-    if d[D_ON] == 0.0:
+    if d[D_ON] == 0.0 or code == CTRL_PASSIVE:
         return P[P_UCLOSED]
+    y_m, v_m, ydd_m, p_m, a_m = measured(x, d, P, aux)
     if code == CTRL_PID:
-        return pid_command(x[X_P], x[X_CI], x[X_CF], P)
+        return pid_command(p_m, x[X_CI], x[X_CF], P[P_PSET] + levelling_setpoint(x[X_LEVI], P), P)
+    lev = levelling_command(x[X_LEVF], x[X_LEVI], P)
     if code == CTRL_PDD2:
-        return pdd2_command(P[P_Y0] + x[X_Y], x[X_V], aux[A_YACC], P)
+        return pdd2_command(P[P_Y0] + y_m, v_m, ydd_m, P) + lev
+    if code == CTRL_SKYHOOK:
+        return skyhook_command(x[X_CF], y_m, p_m, P) + lev
+    if code == CTRL_LQR:
+        return lqr_command(x, P) + lev
+    if code == CTRL_SELFTUNING:
+        return selftuning_command(x, d, y_m, p_m, P) + lev
     return P[P_UCLOSED]
 
 
@@ -165,16 +184,33 @@ def saturate(u, P):
 
 
 @njit(cache=True, inline="always")
-def controller_rates(x, d, P, u_raw, u_sat):
-    """Time derivatives of the controller states (zero between samples of a sampled controller)."""
-    if P[P_TS] > 0.0:
-        return 0.0, 0.0
-    if int(P[P_CTRL]) == CTRL_PID:
-        dci, dcf = pid_rates(x[X_P], x[X_CF], u_raw, u_sat, P)
-        if d[D_ON] == 0.0:
-            dci = 0.0
-        return dci, dcf
-    return 0.0, 0.0
+def controller_rates(x, d, P, aux, u_raw, u_sat, dx):
+    """Time derivatives of the controller's states into dx: the PID's integral and filter (held between the
+    samples of a sampled PID, which updates them at its samples), the accelerometer's velocity filter (skyhook,
+    self-tuning), the LQR observer, and the levelling loop's filter and integral. The filters of the sensors run
+    with the valve shut too (before the controller switches on)."""
+    dx[X_CI] = 0.0
+    dx[X_CF] = 0.0
+    dx[X_C2] = 0.0
+    dx[X_C3] = 0.0
+    dx[X_LEVF] = 0.0
+    dx[X_LEVI] = 0.0
+    code = int(P[P_CTRL])
+    if code == CTRL_PASSIVE:
+        return
+    y_m, v_m, ydd_m, p_m, a_m = measured(x, d, P, aux)
+    if code == CTRL_PID:
+        if P[P_TS] == 0.0:
+            dci, dcf = pid_rates(p_m, x[X_CF], u_raw, u_sat, P[P_PSET] + levelling_setpoint(x[X_LEVI], P), P)
+            dx[X_CI] = dci if d[D_ON] != 0.0 else 0.0
+            dx[X_CF] = dcf
+    elif code == CTRL_SKYHOOK or code == CTRL_SELFTUNING:
+        dx[X_CI], dx[X_CF] = velocity_filter_rates(a_m, x[X_CI], x[X_CF], P[P_SKY_WH])
+    elif code == CTRL_LQR:
+        lqr_observer_rates(x, y_m, p_m, u_sat, P, dx)
+    dlf, dli = levelling_rates(y_m, x[X_LEVF], P)
+    dx[X_LEVF] = dlf
+    dx[X_LEVI] = dli if d[D_ON] != 0.0 else 0.0
 
 
 @njit(cache=True, inline="always")
@@ -185,6 +221,15 @@ def valve_command(x, d, P, aux):
         return d[D_UHELD], d[D_UHELD]
     u_raw = controller_command(x, d, P, aux)
     return u_raw, saturate(u_raw, P)
+
+
+@njit(cache=True, inline="always")
+def spool_position(x, u, P):
+    """Where the valve's spool is, as the command it follows, V: the command itself (an ideal valve), or the
+    state of its first- or second-order dynamics, clipped to the valve's range."""
+    if P[P_VDYN] == 0.0:
+        return u
+    return saturate(P[P_UCLOSED] + x[X_UV], P)
 
 
 @njit(cache=True)
@@ -198,6 +243,8 @@ def signals(t, x, d, P, aux):
                          int(P[P_VALVE_N]), P[P_UMIN], P[P_UMAX])[0]
     aux[A_U] = u
     aux[A_URAW] = u_raw
+    aux[A_UV] = spool_position(x, u, P)
+    aux[A_MHAT] = x[X_C2] if int(P[P_CTRL]) == CTRL_SELFTUNING else P[P_MASS]
     aux[A_VOL] = chamber_volume(P[P_VDEAD], P[P_AREA], aux[A_S], P[P_SMIN])
 
 
@@ -215,9 +262,10 @@ def rhs(t, x, d, P, dx, aux):
         _, a_sup, a_exh = region_areas(u_raw, d[D_VSEG], P, int(P[P_OFF_U]), int(P[P_OFF_SUP]), int(P[P_OFF_EXH]),
                                        int(P[P_VALVE_N]), P[P_UMIN], P[P_UMAX])
     else:
-        a_sup, a_exh = flow_areas(u, P, int(P[P_OFF_U]), int(P[P_OFF_SUP]), int(P[P_OFF_EXH]),
+        a_sup, a_exh = flow_areas(aux[A_UV], P, int(P[P_OFF_U]), int(P[P_OFF_SUP]), int(P[P_OFF_EXH]),
                                   int(P[P_VALVE_N]))
-    dci, dcf = controller_rates(x, d, P, u_raw, u)
+    controller_rates(x, d, P, aux, u_raw, u, dx)
+    dx[X_UV], dx[X_UVD] = spool_rates(u - P[P_UCLOSED], x[X_UV], x[X_UVD], P)
     lam, phi, br = P[P_LAMBDA], P[P_PHI], P[P_LAMRATIO]
     cd, bc, psc, psl = lam * phi, P[P_BCRIT], P[P_PSIC], P[P_PSILAM]
     m_sup, t_sup = port_flow_fast(a_sup, p, T, P[P_P0], P[P_T0], kappa, R, cd, br, bc, psc, psl)
@@ -241,8 +289,6 @@ def rhs(t, x, d, P, dx, aux):
     dx[X_V] = ydd
     dx[X_P] = dp
     dx[X_T] = dT
-    dx[X_CI] = dci
-    dx[X_CF] = dcf
     dx[X_CUSH] = x[X_CUSHV]
     dx[X_CUSHV] = aux[A_QACC] - aux[A_FRAMEACC]
     dx[X_BODY] = x[X_BODYV]

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .layout import (A_BODYACC, A_FCUSH, A_FRAMEACC, X_CUSH, A_F, A_FSEAT, A_FSTOP, A_FT, A_MDOT_EXH, A_MDOT_IN, A_MDOT_OUT, A_MDOT_SUP, A_QACC, A_S,
+from .layout import (A_MHAT, A_UV, A_BODYACC, A_FCUSH, A_FRAMEACC, X_CUSH, A_F, A_FSEAT, A_FSTOP, A_FT, A_MDOT_EXH, A_MDOT_IN, A_MDOT_OUT, A_MDOT_SUP, A_QACC, A_S,
                      A_U, A_URAW, A_VOL, A_YACC, A_Z, A_ZACC, A_ZVEL, X_HIN, X_HOUT, X_MIN, X_MOUT, X_P, X_Q, X_T, X_V,
                      X_W, X_Y)
 from .solve.dopri import I_HITS, I_NACC, I_NEVENT, I_NPROBE, I_NREJ, I_NRHS, I_SEP
@@ -39,6 +39,9 @@ SIGNALS = {
     "mdot_exhaust": ("kg/s", "signed flow into the chamber through the exhaust port"),
     "u": ("V", "valve command voltage"),
     "u_raw": ("V", "controller output before saturation to the valve's range"),
+    "u_spool": ("V", "valve spool position, as the command it follows (equals u without valve dynamics)"),
+    "mass_estimate": ("kg", "the self-tuning regulator's estimate of the suspended mass (other controllers: the "
+                      "nominal seat.mass)"),
     "F": ("N", "actuator force along the cylinder (eq 5)"),
     "F_friction": ("N", "seal friction F_T (eqs 10-12)"),
     "F_stop": ("N", "end-stop bumper force"),
@@ -127,6 +130,7 @@ class Result:
                 "cushion_w": (x, X_CUSH), "F_cushion": (a, A_FCUSH), "body_acc": (a, A_BODYACC), "p": (x, X_P), "T": (x, X_T),
                 "V": (a, A_VOL), "mdot_in": (a, A_MDOT_IN), "mdot_out": (a, A_MDOT_OUT),
                 "mdot_supply": (a, A_MDOT_SUP), "mdot_exhaust": (a, A_MDOT_EXH), "u": (a, A_U), "u_raw": (a, A_URAW), "F": (a, A_F),
+                "u_spool": (a, A_UV), "mass_estimate": (a, A_MHAT),
                 "F_friction": (a, A_FT), "F_stop": (a, A_FSTOP), "F_seat": (a, A_FSEAT), "air_in": (x, X_MIN),
                 "air_out": (x, X_MOUT), "enthalpy_in": (x, X_HIN), "enthalpy_out": (x, X_HOUT),
                 "work": (x, X_W), "heat": (x, X_Q)}

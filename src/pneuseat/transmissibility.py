@@ -172,7 +172,7 @@ def _nonlinear(params, controllers, f, level, opts, dwell, progress, chunk, by_d
         d0s.append(d0)
         period = 1.0 / fi
         t_end.append(max(dwell.max_time, (dwell.min_periods + dwell.count + 2) * period + ramp))
-        scales.append(state_scale(params, eq))
+        scales.append(state_scale(params, eq, c))
         st = np.zeros(N_STEADY)
         st[S_PERIOD], st[S_TOL], st[S_COUNT] = period, dwell.tol, dwell.count
         st[S_TMIN], st[S_YTOL] = ramp + dwell.min_periods * period, dwell.y_tol

@@ -149,7 +149,7 @@ def _bad_files(tmp_path):
 
 
 @pytest.mark.parametrize("case, args, needle", [
-    ("unknown controller", ["--controller", "lqr"], "lqr"),
+    ("unknown controller", ["--controller", "hinf"], "hinf"),
     ("unknown parameter", ["--params", "{unknown}"], "seat.mas"),
     ("negative mass", ["--params", "{negative}"], "seat.mass"),
     ("negative frequency", ["--freq", "-1"], "freq"),

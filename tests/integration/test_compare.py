@@ -84,7 +84,7 @@ def _run(*args, cwd):
 def test_cli_two_params_files(tmp_path):
     (tmp_path / "soft.toml").write_text(OVERLAY)
     res = _run("--controllers", "passive,pid", "--input", "EM3", "--params", "paper", "--params", "soft.toml",
-               "--duration", DURATION, "--out", "out", "--json", cwd=tmp_path)
+               "--duration", DURATION, "--points", 3, "--out", "out", "--json", cwd=tmp_path)
     assert res.returncode == 0, res.stderr
     data = json.loads(res.stdout)
     got = [(r["params"], r["controller"]) for r in data["results"]]
@@ -93,7 +93,12 @@ def test_cli_two_params_files(tmp_path):
     assert data["results"][0]["floor_a_w"] == pytest.approx(data["results"][2]["floor_a_w"])
     assert data["results"][1]["a_w"] != pytest.approx(data["results"][3]["a_w"], rel=1e-6)
     out = tmp_path / "out"
-    assert sorted(p.name for p in out.iterdir()) == ["compare.csv", "compare.json", "compare.png"]
+    assert sorted(p.name for p in out.iterdir()) == ["compare.csv", "compare.json", "compare.png",
+                                                     "compare_transmissibility.csv", "compare_transmissibility.png"]
+    # the curves side by side, of the first set: the passive seat amplifies at its 2 Hz resonance, the PID less
+    tr = data["transmissibility"]
+    assert set(tr["curves"]) == {"passive", "pid"} and len(tr["freqs_hz"]) == 3
+    assert tr["peak_transmissibility"]["pid"] < tr["peak_transmissibility"]["passive"]
     assert json.loads((out / "compare.json").read_text()) == data
     with open(out / "compare.csv", newline="") as fh:
         columns = next(csv.reader(fh))
@@ -108,6 +113,7 @@ def test_cli_two_params_files(tmp_path):
     (("--params", "paper", "--params", "paper"), "--params"),
     (("--duration", "5"), "--duration"),
     (("--seed", "-1"), "--seed"),
+    (("--points", "1"), "--points"),
 ])
 def test_bad_input_is_one_line(tmp_path, args, needle):
     res = _run(*args, "--out", "out", cwd=tmp_path)

@@ -19,15 +19,18 @@ def test_writes_every_file(study):
     names = {p.name for p in study.files}
     for n in ("fig4_acceleration.png", "fig5_valve_flow.png", "fig6_pressure_temperature.png",
               "fig7_transmissibility.png", "timeseries.csv", "transmissibility.csv", "study.json", "report.md",
-              "report.html"):
+              "report.html", "strategies.csv", "strategies_transmissibility.png"):
         assert n in names
     out = study.files[0].parent
     assert not [p for p in out.iterdir() if p.name.startswith(".pneuseat")]  # no staging left behind
     html = (out / "report.html").read_text()
-    assert html.count("data:image/png;base64,") == 5  # Figs 4-7 and the EM3 PSD, embedded: readable offline
+    # Figs 4-7, the EM3 PSD and the strategies' transmissibility, embedded: readable offline
+    assert html.count("data:image/png;base64,") == 6
     assert "http" not in html.replace("http-equiv", "")
     data = json.loads((out / "study.json").read_text())
     assert {c["id"] for c in data["claims"]} >= {"fig4_reduction", "passive_isolation", "air_demand"}
+    assert [r["controller"] for r in data["strategies"]["results"]] == ["passive", "pid", "pdd2", "skyhook",
+                                                                       "selftuning", "lqr"]
 
 
 def test_claims_as_calibrated(study):

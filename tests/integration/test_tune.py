@@ -107,7 +107,7 @@ def test_overlay_keeps_a_modified_base(paper, tmp_path):
 
 
 @pytest.mark.parametrize("kwargs, words", [
-    ({"controller": "lqr"}, ["controller", "lqr"]),
+    ({"controller": "hinf"}, ["controller", "hinf"]),
     ({"controller": "passive"}, ["controller", "passive", "no gains"]),
     ({"objective": "comfort_index"}, ["objective", "comfort_index", "registry"]),
     ({"objective": "floor_a_w"}, ["objective", "floor_a_w"]),

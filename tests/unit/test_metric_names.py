@@ -36,7 +36,7 @@ NON_METRIC_KEYS = {
     # containers: result rows, per-side blocks, curves, flags, verdicts, files
     "results", "seat", "floor", "curves", "linear_curves", "linear_poles", "levels", "flags", "flagged_hz",
     "flagged", "passes", "not_periodic_hz", "peak_at_range_end", "fig4_run", "transmissibility", "claims",
-    "evaluation", "damping", "files",
+    "evaluation", "damping", "files", "strategies",
 }
 #: Containers whose contents are not metrics and are not checked key by key (solver counters).
 OPAQUE_KEYS = {"solver"}

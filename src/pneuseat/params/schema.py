@@ -118,7 +118,83 @@ MIN_SAMPLE_PERIOD = 1e-6
 
 
 class Control(_Section):
+    """Options of every active controller: sampling, sensor noise, the valve's dynamics, the reference height."""
+
     sample_period: float = q("s", "controller sample period with zero-order hold (0: continuous)", ge=0.0, le=0.1)
+    noise_stroke: float = q("m", "standard deviation of the stroke sensor's noise (needs a sampled controller)",
+                            ge=0.0, le=0.01)
+    noise_velocity: float = q("m/s", "standard deviation of the noise on the measured relative velocity", ge=0.0,
+                              le=1.0)
+    noise_acceleration: float = q("m/s^2", "standard deviation of the accelerometers' noise", ge=0.0, le=10.0)
+    noise_pressure: float = q("Pa", "standard deviation of the pressure transducer's noise", ge=0.0, le=1.0e4)
+    noise_seed: int = q("-", "seed of the pre-sampled sensor noise", ge=0)
+    valve_dynamics: Literal["none", "first-order", "second-order"] = q(
+        "-", "dynamics of the valve spool between command and flow areas (none: the areas follow at once)")
+    valve_bandwidth: float = q("Hz", "corner frequency of the valve's dynamics", gt=0.0, le=2000.0)
+    valve_damping: float = q("-", "damping ratio of a second-order valve", gt=0.0, le=5.0)
+    ride_height_offset: float = q("m", "reference ride height minus the equilibrium height (levelling, PDD2, "
+                                  "skyhook, LQR and self-tuning references)", ge=-0.1, le=0.1)
+
+
+class Levelling(_Section):
+    """A slow ride-height loop, available to every active controller: it re-centres the seat after the operator's
+    mass changes. The other controllers add gain_command (y_ref - y_f) + gain_integral * integral(y_ref - y_f) dt
+    to the valve command; the pressure PID has its set-point moved by gain_pressure * integral(y_ref - y_f) dt; y_f
+    is the stroke sensor low-passed."""
+
+    mode: Literal["off", "on"] = q("-", "levelling loop off (the paper) or on")
+    time_constant: float = q("s", "time constant of the low-pass on the measured ride height", gt=0.0, le=100.0)
+    gain_command: float = q("V/m", "gain on the filtered ride-height error, added to the valve command", ge=0.0)
+    gain_pressure: float = q("Pa/(m s)", "rate of the PID's set-point per metre of filtered ride-height error",
+                             ge=0.0)
+    gain_integral: float = q("V/(m s)", "gain on the integral of the filtered ride-height error, added to the valve "
+                             "command (non-PID controllers)", ge=0.0)
+
+
+class Skyhook(_Section):
+    """Skyhook damping from the accelerometer under the cushion: a seat force -damping v_abs + k_ride (y_ref - y),
+    v_abs the accelerometer's signal integrated to absolute velocity through a drift-free second-order high-pass,
+    made by an inner proportional loop on the chamber pressure (the pressure transducer)."""
+
+    damping: float = q("N s/m", "skyhook damping coefficient c_sky: seat force per absolute seat velocity", ge=0.0)
+    k_ride: float = q("N/m", "ride-height stiffness on y_ref - y (the pressure loop removes the air spring's)",
+                      ge=0.0)
+    pressure_gain: float = q("V/Pa", "gain of the inner pressure loop that makes the force", gt=0.0)
+    highpass: float = q("Hz", "corner of the high-pass that keeps the integrated velocity free of drift", gt=0.0,
+                        le=10.0)
+
+
+class LQR(_Section):
+    """State feedback designed on the linearised seat (states y, dy/dt, p, T) with a Kalman observer from the
+    stroke sensor and the pressure transducer."""
+
+    acceleration_weight: float = q("s^4/m^2", "weight of the seat acceleration squared in the quadratic cost",
+                                   ge=0.0)
+    stroke_weight: float = q("1/m^2", "weight of the ride-height deviation squared", ge=0.0)
+    command_weight: float = q("1/V^2", "weight of the valve command squared", gt=0.0)
+    floor_noise: float = q("m^2/s^3", "intensity of the floor acceleration the observer expects (white)", gt=0.0)
+    stroke_noise: float = q("m", "stroke sensor noise the observer is designed for (r.m.s. over 1 kHz)", gt=0.0)
+    pressure_noise: float = q("Pa", "pressure noise the observer is designed for (r.m.s. over 1 kHz)", gt=0.0)
+
+
+class Selftuning(_Section):
+    """Self-tuning regulator: recursive least squares identifies the suspended mass (from the pressure force and
+    the accelerometer) and the chamber's pressure dynamics (valve gain, air-spring coefficient) on line; the
+    gains on ride height, absolute velocity and pressure are recomputed every sample to place the closed-loop
+    poles (certainty equivalence)."""
+
+    sample_period: float = q("s", "sample period when control.sample_period is 0 (the regulator is digital)",
+                             gt=0.0, le=0.1)
+    natural_frequency: float = q("Hz", "natural frequency of the placed complex pole pair", gt=0.0, le=20.0)
+    damping_ratio: float = q("-", "damping ratio of the placed complex pole pair", gt=0.0, le=5.0)
+    real_pole: float = q("Hz", "the placed real pole, -2 pi real_pole", gt=0.0, le=100.0)
+    forgetting_mass: float = q("-", "forgetting factor of the mass identification, per sample", gt=0.5, le=1.0)
+    forgetting_pressure: float = q("-", "forgetting factor of the pressure-model identification, per sample",
+                                   gt=0.5, le=1.0)
+    adapt: Literal["on", "off"] = q("-", "identification on, or frozen at the nominal model (a fixed-gain "
+                                    "pole-placement controller, for comparison)")
+    velocity_highpass: float = q("Hz", "high-pass corner of the accelerometer's integration to absolute velocity",
+                                 gt=0.0, le=10.0)
 
 
 class Excitation(_Section):
@@ -173,7 +249,11 @@ class ParamTree(_Section):
     friction: Friction
     pid: PID
     pdd2: PDD2
+    skyhook: Skyhook
+    lqr: LQR
+    selftuning: Selftuning
     control: Control
+    levelling: Levelling
     excitation: Excitation
     operator: Operator
     machine: Machine

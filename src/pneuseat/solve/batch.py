@@ -7,7 +7,7 @@ that needs only their final figures: no time series is kept.
 import numpy as np
 from numba import njit, prange
 
-from ..layout import N_D
+from ..layout import N_D_OUT
 from .dopri import N_INFO, N_STEADY_OUT, integrate
 
 
@@ -25,7 +25,7 @@ def dwell_batch(records, x0, d0, t_end, rtol, atol, scale, h_max, probe_dt, max_
         x = x0[i].copy()
         d = d0[i].copy()
         out_x = np.empty((0, nx))
-        out_d = np.empty((0, N_D))
+        out_d = np.empty((0, N_D_OUT))
         info = np.empty(N_INFO)
         x_fail = np.empty(nx)
         res = np.empty(N_STEADY_OUT)

@@ -187,10 +187,11 @@ def _flags(t, aux, contact_old, sep_old, g_acc, info):
 
 @njit(cache=True, inline="always")
 def _emit(j, x, d, out_x, out_d):
-    """Keep output sample j: the state and the discrete state (the signals follow in :mod:`.output`)."""
+    """Keep output sample j: the state and the kept part of the discrete state (the signals follow in
+    :mod:`.output`)."""
     for i in range(x.size):
         out_x[j, i] = x[i]
-    for i in range(d.size):
+    for i in range(out_d.shape[1]):
         out_d[j, i] = d[i]
 
 
@@ -334,7 +335,7 @@ def integrate(x, d, P, t0, t_end, dt_out, rtol, atol, scale, h_max, probe_dt, ma
             t_bp = t_on
         if t_mass > t + eps and t_mass < t_bp:
             t_bp = t_mass
-        if P[P_TS] > 0.0 and d[D_ON] != 0.0 and next_sample < t_bp:
+        if P[P_TS] > 0.0 and next_sample < t_bp:
             t_bp = next_sample
         if next_period < t_bp:
             t_bp = next_period
@@ -447,7 +448,7 @@ def integrate(x, d, P, t0, t_end, dt_out, rtol, atol, scale, h_max, probe_dt, ma
             for i in range(nx):
                 x_fail[i] = x[i]
             break
-    d[D_NEXT] = next_sample if P[P_TS] > 0.0 and d[D_ON] != 0.0 else np.nan
+    d[D_NEXT] = next_sample if P[P_TS] > 0.0 and next_sample < np.inf else np.nan
     steady_out[R_TSTOP] = t
     info[I_NRHS] = n_rhs
     info[I_NACC] = n_acc

@@ -2,12 +2,17 @@
 
 import math
 
+import numpy as np
 from numba import njit
 
 from ..layout import (A_FFS, A_FHOLD, A_SDOT, A_URAW, A_YACC_BREAK, CTRL_PASSIVE, CTRL_PID, D_MASS, D_MODE, D_ON,
                       D_UHELD, D_VSEG, MODE_LITERAL, P_CTRL, P_DVS, P_FRIC_LITERAL, P_KD, P_KI, P_KIND, P_KP, P_L, P_MASS2,
-                      P_OFF_U, P_PSET, P_TAUD, P_TAW, P_TS, P_UCLOSED, P_UMAX, P_UMIN, P_VALVE_N, P_Y0, VSEG_NONE, X_CF, X_CI,
+                      P_OFF_U, P_PEQ, P_PSET, P_TAUD, P_TAW, P_TS, P_UCLOSED, P_UMAX, P_UMIN, P_VALVE_N, P_Y0, VSEG_NONE, X_CF, X_CI,
                       X_P, X_V, X_Y)
+from ..control.levelling import levelling_setpoint
+from ..control.measure import take_sample
+from ..control.selftuning import selftuning_sample
+from ..layout import CTRL_SELFTUNING, D_MHAT, X_C2, D_MP, D_NSAMP, D_UPREV, P_LEV_ON, P_VDYN, X_LEVI
 from ..physics.kinematics import cylinder_length, lever_ratio
 from ..physics.valve import next_region, region_bounds, region_of
 from ..model import controller_command, rhs, saturate, signals
@@ -120,7 +125,7 @@ def guards_clear_until(x, cf, d, P):
     if not (mode == 1.0 or mode == -1.0):
         return 0.0
     tracked = d[D_VSEG] != VSEG_NONE
-    if tracked and int(P[P_CTRL]) != CTRL_PID:
+    if tracked and (int(P[P_CTRL]) != CTRL_PID or P[P_LEV_ON] != 0.0):
         return 0.0
     kind = int(P[P_KIND])
     y0 = P[P_Y0] + x[X_Y]
@@ -132,10 +137,10 @@ def guards_clear_until(x, cf, d, P):
                             mode * cf[3, iv])
     if not tracked or until == 0.0:
         return until
-    # u = u_closed + Kp (p_set - p) + Ki ci - Kd (p - cf) / tau_d: a polynomial with the states' coefficients
+    # u = u_closed + Kp (p_set - p) + Ki ci - Kd (p - p_eq - cf) / tau_d: a polynomial with the states' coefficients
     kp, ki, kdt = P[P_KP], P[P_KI], P[P_KD] / P[P_TAUD]
     kpd = kp + kdt
-    c0 = P[P_UCLOSED] + kp * P[P_PSET] - kpd * x[X_P] + ki * x[X_CI] + kdt * x[X_CF]
+    c0 = P[P_UCLOSED] + kp * P[P_PSET] + kdt * P[P_PEQ] - kpd * x[X_P] + ki * x[X_CI] + kdt * x[X_CF]
     c1 = -kpd * cf[0, X_P] + ki * cf[0, X_CI] + kdt * cf[0, X_CF]
     c2 = -kpd * cf[1, X_P] + ki * cf[1, X_CI] + kdt * cf[1, X_CF]
     c3 = -kpd * cf[2, X_P] + ki * cf[2, X_CI] + kdt * cf[2, X_CF]
@@ -179,8 +184,10 @@ def next_mode(mode, guard, aux):
 
 @njit(cache=True)
 def tracks_valve(d, P):
-    """Whether the valve region is tracked: a continuous controller that is on, with the friction modes on."""
-    return (d[D_ON] != 0.0 and P[P_TS] == 0.0 and int(P[P_CTRL]) != CTRL_PASSIVE and P[P_FRIC_LITERAL] == 0.0)
+    """Whether the valve region is tracked: a continuous controller that is on, with the friction modes on and an
+    ideal valve (with valve dynamics the flow areas follow the spool, a smooth state: nothing to locate)."""
+    return (d[D_ON] != 0.0 and P[P_TS] == 0.0 and int(P[P_CTRL]) != CTRL_PASSIVE and P[P_FRIC_LITERAL] == 0.0
+            and P[P_VDYN] == 0.0)
 
 
 @njit(cache=True)
@@ -197,34 +204,52 @@ def valve_region_after(d, aux, P):
 
 @njit(cache=True)
 def sample_controller(t, x, d, P, dx, aux):
-    """One sample of a sampled controller: compute and hold the command, advance its states by one period."""
+    """One sample of a sampled controller: the sensors (with their pre-sampled noise) into the held
+    measurements, the self-tuning regulator's identification and design step, then the command, computed and
+    held, and a sampled PID's states advanced by one period. The sensors are sampled with the controller off
+    too (their filters run); the command then stays at the valve's closed position."""
     rhs(t, x, d, P, dx, aux)
+    take_sample(int(d[D_NSAMP]), x, d, P, aux)
+    code = int(P[P_CTRL])
+    if code == CTRL_SELFTUNING:
+        selftuning_sample(d, P)
+        x[X_C2] = d[D_MHAT]
+    d[D_NSAMP] += 1.0
     u_raw = controller_command(x, d, P, aux)
     u = saturate(u_raw, P)
     d[D_UHELD] = u
-    ts = P[P_TS]
-    if int(P[P_CTRL]) == CTRL_PID:
-        p = x[X_P]
+    if code == CTRL_SELFTUNING:
+        d[D_UPREV] = u
+    if code == CTRL_PID and d[D_ON] != 0.0:
+        ts = P[P_TS]
+        p = d[D_MP]
+        pset = P[P_PSET] + levelling_setpoint(x[X_LEVI], P)
         if P[P_KI] != 0.0:
-            x[X_CI] += ts * (P[P_PSET] - p + (u - u_raw) / (P[P_KI] * P[P_TAW]))
-        x[X_CF] = p + (x[X_CF] - p) * math.exp(-ts / P[P_TAUD])
+            x[X_CI] += ts * (pset - p + (u - u_raw) / (P[P_KI] * P[P_TAW]))
+        dp = p - P[P_PEQ]
+        x[X_CF] = dp + (x[X_CF] - dp) * math.exp(-ts / P[P_TAUD])
 
 
 @njit(cache=True)
 def apply_time_events(t, t_on, t_mass, next_sample, x, d, P, dx, aux, eps):
-    """Apply the time events due at t; return the next controller sample time (NaN: sample at once when on)."""
+    """Apply the time events due at t; return the next controller sample time (NaN: sample at once; inf: the
+    controller is not sampled)."""
+    sampled = P[P_TS] > 0.0 and int(P[P_CTRL]) != CTRL_PASSIVE
     if d[D_ON] == 0.0 and t >= t_on - eps:
         d[D_ON] = 1.0
         x[X_CI] = 0.0
-        if P[P_TS] > 0.0:
+        x[X_LEVI] = 0.0
+        if sampled:
             next_sample = t
     if t >= t_mass - eps:
         d[D_MASS] = P[P_MASS2]
-    if P[P_TS] > 0.0 and d[D_ON] != 0.0 and (math.isnan(next_sample) or t >= next_sample - eps):
+    if sampled and (math.isnan(next_sample) or t >= next_sample - eps):
         if math.isnan(next_sample):
             next_sample = t
         sample_controller(t, x, d, P, dx, aux)
         next_sample = next_sample + P[P_TS]
         while next_sample <= t + eps:
             next_sample += P[P_TS]
+    if not sampled:
+        next_sample = np.inf
     return next_sample

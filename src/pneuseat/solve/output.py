@@ -14,12 +14,21 @@ they are asked for. :func:`count_flags` then counts the end-stop contacts and op
 import numpy as np
 from numba import njit, prange
 
-from ..layout import A_CONTACT, A_MDOT_EXH, A_MDOT_IN, A_MDOT_OUT, A_MDOT_SUP, A_QACC, N_AUX, P_GACC
+from ..layout import N_D, A_CONTACT, A_MDOT_EXH, A_MDOT_IN, A_MDOT_OUT, A_MDOT_SUP, A_QACC, N_AUX, P_GACC
 from ..model import rhs, signals
 from .dopri import I_HITS, I_INVALID, I_NRHS, I_SEP
 
 #: aux columns :func:`sample_signals` leaves out (NaN) and :func:`sample_flows` fills
 FLOW_COLUMNS = (A_MDOT_IN, A_MDOT_OUT, A_MDOT_SUP, A_MDOT_EXH)
+
+
+@njit(cache=True)
+def _full_d(kept):
+    """A whole discrete state from its kept part (the controller memory, which no output signal reads, zero)."""
+    d = np.zeros(N_D)
+    for j in range(kept.size):
+        d[j] = kept[j]
+    return d
 
 
 @njit(cache=True, parallel=True)
@@ -28,7 +37,7 @@ def sample_signals(t0, dt_out, out_x, out_d, P, out_aux, n):
     taken every ``dt_out`` from ``t0``: the same values :func:`~pneuseat.model.rhs` gives."""
     for i in prange(n):
         aux = np.empty(N_AUX)
-        signals(t0 + i * dt_out, out_x[i], out_d[i], P, aux)
+        signals(t0 + i * dt_out, out_x[i], _full_d(out_d[i]), P, aux)
         for j in range(N_AUX):
             out_aux[i, j] = aux[j]
         out_aux[i, A_MDOT_IN] = np.nan
@@ -44,7 +53,7 @@ def sample_flows(t0, dt_out, out_x, out_d, P, out_aux, n):
     for i in prange(n):
         dx = np.empty(nx)
         aux = np.empty(N_AUX)
-        rhs(t0 + i * dt_out, out_x[i], out_d[i], P, dx, aux)
+        rhs(t0 + i * dt_out, out_x[i], _full_d(out_d[i]), P, dx, aux)
         out_aux[i, A_MDOT_IN] = aux[A_MDOT_IN]
         out_aux[i, A_MDOT_OUT] = aux[A_MDOT_OUT]
         out_aux[i, A_MDOT_SUP] = aux[A_MDOT_SUP]

@@ -15,7 +15,13 @@ from ..layout import (P_BFRAC, P_BW0, P_BZETA, X_BODY, X_BODYV, X_CUSH, X_CUSHV,
                       P_SMAX, P_SMIN, P_SPRING, P_T0, P_TATM, P_TAUD, P_TAUSTICK, P_TAW, P_TS, P_TSTEP, P_TWALL,
                       P_UCLOSED, P_UMAX, P_UMIN, P_VALVE_N, P_VDEAD, P_VISC, P_Y0, P_YREF, X_CF, X_P, X_T)
 from ..params import ParameterSet
-from ..physics.kinematics import KIND_CODES
+from ..errors import InputError
+from ..layout import (D_MHAT, D_MP, N_CTRL_TABLE, P_LEV_KI, P_LEV_KP, P_LEV_KU, P_LEV_ON, P_LEV_TAU, P_NOISE_A, P_NOISE_P,
+                      P_NOISE_SEED, P_NOISE_V, P_NOISE_Y, P_OFF_CTRL, P_SKY_C, P_SKY_FP, P_SKY_KPI, P_SKY_KY, P_SKY_WH, P_STR_ADAPT, P_STR_ALPHA,
+                      P_STR_AN, P_STR_CV, P_STR_LAMM, P_STR_LAMP, P_STR_M0, P_STR_MMAX, P_STR_MMIN,
+                      P_STR_SPRING0, P_STR_TH10, P_STR_TH1MIN, P_STR_TH20, P_STR_W, P_STR_ZETA, P_VDYN, P_VW,
+                      P_VZETA, X_C2, X_C3, X_LEVF, X_LEVI, X_UV, X_UVD)
+from ..physics.kinematics import KIND_CODES, cylinder_length, lever_ratio
 from ..physics.orifice import orifice_constants
 
 
@@ -54,8 +60,50 @@ def build_record(params: ParameterSet, controller: str, excitation, duration: fl
     P[P_TAUD], P[P_TAW] = pid.derivative_filter, pid.anti_windup
     P[P_PSET] = eq.p + pid.setpoint_offset
     P[P_K1], P[P_K2], P[P_K3], P[P_KLEVEL] = pdd2.k1, pdd2.k2, pdd2.k3, pdd2.k_level
-    P[P_YREF] = eq.y
-    P[P_TS] = params.control.sample_period
+    ctl = params.control
+    P[P_YREF] = eq.y + ctl.ride_height_offset
+    P[P_TS] = ctl.sample_period
+    if controller == "selftuning" and P[P_TS] == 0.0:
+        P[P_TS] = params.selftuning.sample_period  # a digital regulator: it identifies at its samples
+    noisy = [n for n in ("noise_stroke", "noise_velocity", "noise_acceleration", "noise_pressure")
+             if getattr(ctl, n) > 0.0]
+    if noisy and P[P_TS] == 0.0 and controller != "passive":
+        raise InputError(f"control.{noisy[0]} = {getattr(ctl, noisy[0]):g}: sensor noise needs a sampled controller "
+                         f"(the noise is pre-sampled and held between samples); set control.sample_period > 0, "
+                         f"e.g. 0.001")
+    P[P_NOISE_Y], P[P_NOISE_V] = ctl.noise_stroke, ctl.noise_velocity
+    P[P_NOISE_A], P[P_NOISE_P] = ctl.noise_acceleration, ctl.noise_pressure
+    P[P_NOISE_SEED] = ctl.noise_seed
+    P[P_VDYN] = {"none": 0.0, "first-order": 1.0, "second-order": 2.0}[ctl.valve_dynamics]
+    P[P_VW], P[P_VZETA] = 2.0 * np.pi * ctl.valve_bandwidth, ctl.valve_damping
+    lev = params.levelling
+    P[P_LEV_ON] = 1.0 if lev.mode == "on" and controller != "passive" else 0.0
+    P[P_LEV_TAU], P[P_LEV_KU], P[P_LEV_KP] = lev.time_constant, lev.gain_command, lev.gain_pressure
+    P[P_LEV_KI] = lev.gain_integral
+    sky = params.skyhook
+    P[P_SKY_C], P[P_SKY_KY], P[P_SKY_KPI] = sky.damping, sky.k_ride, sky.pressure_gain
+    P[P_SKY_FP] = eq.lever / c.area  # Pa per N of vertical seat force at the ride height (eq 3 without friction)
+    hp = params.selftuning.velocity_highpass if controller == "selftuning" else params.skyhook.highpass
+    P[P_SKY_WH] = 2.0 * np.pi * hp
+    table = np.zeros(N_CTRL_TABLE)
+    if controller == "lqr":
+        table = _lqr_table(params)
+    if controller == "selftuning":
+        st = params.selftuning
+        P[P_STR_W], P[P_STR_ZETA] = 2.0 * np.pi * st.natural_frequency, st.damping_ratio
+        P[P_STR_ALPHA] = 2.0 * np.pi * st.real_pole
+        P[P_STR_LAMM], P[P_STR_LAMP] = st.forgetting_mass, st.forgetting_pressure
+        P[P_STR_ADAPT] = 1.0 if st.adapt == "on" else 0.0
+        m0, th1, th2, _, c_v, _ = _str_nominal(params, float(P[P_TS]))
+        kind = params.mechanism.kind
+        s_ref = float(cylinder_length(KIND_CODES[kind], params.mechanism.half_link, P[P_YREF]))
+        n_ref = float(lever_ratio(KIND_CODES[kind], P[P_YREF], s_ref))
+        P[P_STR_AN] = c.area / n_ref
+        P[P_STR_CV] = c_v
+        P[P_STR_SPRING0] = params.spring.stiffness * (s_ref - (c.min_length + c.stroke))
+        P[P_STR_M0], P[P_STR_TH10], P[P_STR_TH20] = m0, th1, th2
+        P[P_STR_MMIN], P[P_STR_MMAX] = 0.25 * m0, 4.0 * m0
+        P[P_STR_TH1MIN] = 0.1 * th1
     P[P_MASS], P[P_MASS2] = params.seat.mass, params.seat.mass_after_step
     P[P_TSTEP] = params.seat.mass_step_time
     P[P_ONAT] = on_at
@@ -65,15 +113,16 @@ def build_record(params: ParameterSet, controller: str, excitation, duration: fl
     P[P_BFRAC] = op.body_moving_fraction if op.model == "biodynamic" else 0.0
     P[P_BW0], P[P_BZETA] = 2.0 * np.pi * op.body_frequency, op.body_damping_ratio
     P[P_GACC] = G_ACC
-    exc, table = excitation.record(duration, params)
+    exc, exc_table = excitation.record(duration, params)
     P[P_EXC_KIND], P[P_EXC_Z], P[P_EXC_W], P[P_EXC_RAMP] = exc["kind"], exc["Z"], exc["w"], exc["ramp"]
     P[P_EXC_T0], P[P_EXC_DT], P[P_EXC_N] = exc.get("t0", 0.0), exc.get("dt", 1.0), exc.get("n", 0)
     n = len(v.voltage)
     P[P_VALVE_N] = n
     P[P_OFF_U], P[P_OFF_SUP], P[P_OFF_EXH] = N_P, N_P + n, N_P + 2 * n
-    P[P_OFF_EXC] = N_P + 3 * n
+    P[P_OFF_CTRL] = N_P + 3 * n
+    P[P_OFF_EXC] = N_P + 3 * n + N_CTRL_TABLE
     rec = np.concatenate([P, np.asarray(v.voltage, float), np.asarray(v.supply_area, float),
-                          np.asarray(v.exhaust_area, float), table])
+                          np.asarray(v.exhaust_area, float), table, exc_table])
     return rec, eq
 
 
@@ -82,7 +131,6 @@ def initial_state(params: ParameterSet, eq: Equilibrium) -> tuple[np.ndarray, np
     x = np.zeros(N_X)
     x[X_P] = eq.p
     x[X_T] = eq.T
-    x[X_CF] = eq.p
     d = np.zeros(N_D)
     d[D_MODE] = np.nan  # chosen by the integrator from the initial state
     d[D_ON] = 0.0
@@ -90,10 +138,12 @@ def initial_state(params: ParameterSet, eq: Equilibrium) -> tuple[np.ndarray, np
     d[D_UHELD] = params.valve.u_closed
     d[D_NEXT] = np.nan
     d[D_VSEG] = VSEG_NONE
+    d[D_MP] = eq.p  # held measurements before the first sample: the seat at rest
+    d[D_MHAT] = params.seat.mass
     return x, d
 
 
-def state_scale(params: ParameterSet, eq: Equilibrium) -> np.ndarray:
+def state_scale(params: ParameterSet, eq: Equilibrium, controller: str | None = None) -> np.ndarray:
     """Typical magnitude of each integrated state, so one absolute tolerance serves them all."""
     c = params.cylinder
     travel = max(abs(eq.lever) * c.stroke, 1e-3)
@@ -115,4 +165,27 @@ def state_scale(params: ParameterSet, eq: Equilibrium) -> np.ndarray:
     if op.model == "biodynamic":
         w_b = 2.0 * np.pi * op.body_frequency
         sc[X_BODY], sc[X_BODYV] = min(travel, G_ACC / w_b ** 2), min(1.0, G_ACC / w_b)
+    # controller states beyond the PID's two: used only by some controllers (0: left out of the error norm)
+    # the LQR observer's p and T estimates (its T row is zero: the estimate stays 0 and needs no error control)
+    sc[X_C2], sc[X_C3] = (p0 if controller == "lqr" else 0.0), 0.0
+    sc[X_LEVF], sc[X_LEVI] = (travel, travel) if params.levelling.mode == "on" else (0.0, 0.0)
+    if params.control.valve_dynamics == "none":
+        sc[X_UV], sc[X_UVD] = 0.0, 0.0
+    else:
+        v = params.valve
+        sc[X_UV] = v.u_max - v.u_min
+        sc[X_UVD] = sc[X_UV] * 2.0 * np.pi * params.control.valve_bandwidth if \
+            params.control.valve_dynamics == "second-order" else 0.0
     return sc
+
+
+def _lqr_table(params: ParameterSet) -> np.ndarray:
+    from ..control.lqr import design_lqr
+
+    return design_lqr(params).table()
+
+
+def _str_nominal(params: ParameterSet, Ts: float):
+    from ..control.selftuning import nominal_model
+
+    return nominal_model(params, Ts)

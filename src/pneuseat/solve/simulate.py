@@ -8,7 +8,7 @@ import numpy as np
 
 from ..errors import InputError, SolverError
 from ..excitation import Sine, as_excitation
-from ..layout import D_MODE, N_AUX, N_D, N_X, X_P, X_T, X_V, X_Y
+from ..layout import D_MODE, N_AUX, N_D_OUT, N_X, X_P, X_T, X_V, X_Y
 from ..params import ParameterSet, load_params
 from ..result import Result
 from .dopri import I_INVALID, I_NOUT, I_STATUS, I_TFAIL, MAX_STEPS, N_INFO, N_STEADY, N_STEADY_OUT, integrate
@@ -79,16 +79,16 @@ def simulate(params="paper", controller: str = "pid", excitation=None, duration:
     x0, d0 = initial_state(params, eq)
     dt_out = 1.0 / opts.output_rate
     n_out = int(math.floor(duration / dt_out + 1e-9)) + 1
-    gib = n_out * (N_X + N_D + N_AUX) * 8 / 2 ** 30
+    gib = n_out * (N_X + N_D_OUT + N_AUX) * 8 / 2 ** 30
     if gib > MAX_KEPT_GIB:
         raise InputError(f"duration = {duration:g} s at output_rate = {opts.output_rate:g} /s keeps {n_out:,} samples "
                          f"({gib:.1f} GiB, more than {MAX_KEPT_GIB:g} GiB): lower SolverOptions.output_rate, or use "
                          "simulate_streamed, which keeps running metrics only")
     out_x = np.empty((n_out, N_X))
-    out_d = np.empty((n_out, N_D))
+    out_d = np.empty((n_out, N_D_OUT))
     info = np.zeros(N_INFO)
     x_fail = np.zeros(N_X)
-    integrate(x0, d0, rec, 0.0, float(duration), dt_out, opts.rtol, opts.atol, state_scale(params, eq),
+    integrate(x0, d0, rec, 0.0, float(duration), dt_out, opts.rtol, opts.atol, state_scale(params, eq, controller),
               opts.h_max, opts.probe_dt, opts.max_steps, out_x, out_d, info, x_fail, np.zeros(N_STEADY), np.zeros(N_STEADY_OUT))
     if info[I_STATUS] != 0:
         why = "the step budget (SolverOptions.max_steps) ran out" if info[I_STATUS] == MAX_STEPS else \

@@ -14,7 +14,7 @@ import numpy as np
 
 from ..errors import InputError, SolverError
 from ..excitation import Sine, as_excitation
-from ..layout import D_MODE, N_AUX, N_D, N_X, X_MIN, X_MOUT, X_P, X_T, X_V, X_Y
+from ..layout import D_MODE, N_AUX, N_D_OUT, N_X, X_MIN, X_MOUT, X_P, X_T, X_V, X_Y
 from ..result import Result
 from .dopri import (MAX_STEPS, I_HITS, I_INVALID, I_NACC, I_NEVENT, I_NOUT, I_NPROBE, I_NREJ, I_NRHS, I_SEP, I_STATUS, I_TFAIL,
                     N_INFO, N_STEADY, N_STEADY_OUT, integrate)
@@ -112,13 +112,13 @@ def simulate_streamed(params, controller: str = "pid", excitation=None, duration
     chunk = per_chunk * dt_out
     running = RunningMetrics()
     consumers = [running] + list(consumers or [])
-    scale = state_scale(params, eq)
+    scale = state_scale(params, eq, controller)
     totals = np.zeros(N_INFO)
     invalid = None
     n_total = int(math.floor(duration / dt_out + 1e-9))
     k, i0 = 0, 0
     out_x = np.empty((per_chunk + 1, N_X))
-    out_d = np.empty((per_chunk + 1, N_D))
+    out_d = np.empty((per_chunk + 1, N_D_OUT))
     out_aux = np.empty((per_chunk + 1, N_AUX))
     flag_state = np.full(2, np.nan)
     info = np.zeros(N_INFO)

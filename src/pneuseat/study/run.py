@@ -33,6 +33,7 @@ class StudyResult:
     evaluation: Any = None
     damping: Any = None
     evaluation_settings: dict = field(default_factory=dict)
+    strategies: dict | None = None
 
     def to_dict(self) -> dict:
         """study.json: every metric under the registry's name (pneuseat.analysis.metrics)."""
@@ -42,6 +43,8 @@ class StudyResult:
             d["evaluation"] = {**self.evaluation_settings, "results": self.evaluation.rows}
         if self.damping is not None:
             d["damping"] = {**self.damping.to_dict(), "assumptions": damping_assumptions(self.damping)}
+        if self.strategies is not None:
+            d["strategies"] = self.strategies
         d["files"] = [str(p) for p in self.files]
         return d
 
@@ -104,13 +107,14 @@ def damping_assumptions(d) -> list[str]:
 def run_study(out_dir="pneuseat-study", params="paper", freq_hz: float = 2.0, on_at: float = 5.0,
               duration: float = 20.0, points: int = 40, fmin: float = 0.5, fmax: float = 10.0,
               classes=STUDY_CLASSES, class_duration: float = 180.0, damping_load: str = DAMPING_LOAD,
-              damping_points: int = DAMPING_POINTS, options=None,
+              damping_points: int = DAMPING_POINTS, strategies: bool = True, options=None,
               progress: Callable[[str, int, int], None] | None = None) -> StudyResult:
     """Reproduce the paper's study into ``out_dir``; returns what it measured.
 
     Files: fig4-fig7 PNGs, ``timeseries.csv`` (Fig 4-6 run), ``transmissibility.csv`` (Fig 7), with ``classes``
     ``evaluation.csv`` and the PSD / Wk plots (SEAT values), with ``damping_points`` > 0 ``damping.csv`` (the
-    damping test of ``damping_load``, passive and PID), ``study.json``, ``report.md`` and ``report.html`` (figures
+    damping test of ``damping_load``, passive and PID), with ``strategies`` ``strategies.csv`` and
+    ``strategies_transmissibility.png`` (every controller on EM3 and in a sine sweep), ``study.json``, ``report.md`` and ``report.html`` (figures
     embedded). Everything is written to a staging folder and moved into place when complete. ``options``: the
     :class:`~pneuseat.SolverOptions` of every run (``pneuseat study --accurate`` passes 100x tighter ones).
     """
@@ -149,6 +153,19 @@ def run_study(out_dir="pneuseat-study", params="paper", freq_hz: float = 2.0, on
                                options=options,
                                progress=lambda d, n: say("damping test (ISO 7096 / ISO 10326-1)", d, n))
             dmp.to_dataframe().to_csv(stage / "damping.csv", index=False, float_format="%.10g")
+        cmp = tr_all = None
+        if strategies:
+            from ..control import CONTROLLERS
+            from .compare import compare
+
+            ctrls = list(CONTROLLERS)
+            cmp = compare([params], ctrls, [STRATEGY_INPUT], duration=class_duration, seed=1, options=options,
+                          progress=lambda d, n, what: say("controller strategies (EM3)", d, n))
+            cmp.to_dataframe().to_csv(stage / "strategies.csv", index=False, float_format="%.8g")
+            tr_all = transmissibility(params, ctrls, np.linspace(fmin, fmax, STRATEGY_POINTS),
+                                      params.excitation.accel_amp, options=options,
+                                      progress=lambda d, n: say("controller strategies (sine sweep)", d, n))
+            tr_all.plot(path=stage / "strategies_transmissibility.png")
         doc = _report(params, summary, tr, claims, res, [Path(f) for f in figs], Path(fig7), freq_hz, on_at)
         settings = {}
         if ev is not None:
@@ -156,9 +173,13 @@ def run_study(out_dir="pneuseat-study", params="paper", freq_hz: float = 2.0, on
             _seat_section(doc, ev, class_duration, stage, settings)
         if dmp is not None:
             _damping_section(doc, dmp)
+        if cmp is not None:
+            _strategies_section(doc, cmp, tr_all, stage)
         (stage / "report.md").write_text(doc.markdown(stage))
         (stage / "report.html").write_text(doc.html())
-        result = StudyResult(summary, tr, claims, [], evaluation=ev, damping=dmp, evaluation_settings=settings)
+        result = StudyResult(summary, tr, claims, [], evaluation=ev, damping=dmp, evaluation_settings=settings,
+                             strategies=None if cmp is None else {"input": STRATEGY_INPUT, **cmp.to_json(),
+                                                                   "transmissibility": tr_all.summary()})
         (stage / "study.json").write_text(json.dumps(_jsonable(result.to_dict()), indent=2))
         names = sorted(p.name for p in stage.iterdir())
         for name in names:
@@ -167,6 +188,33 @@ def run_study(out_dir="pneuseat-study", params="paper", freq_hz: float = 2.0, on
         return result
     finally:
         shutil.rmtree(stage, ignore_errors=True)
+
+
+#: Input and sweep size of the study's comparison of every controller strategy (docs/controllers.md).
+STRATEGY_INPUT = "EM3"
+STRATEGY_POINTS = 20
+
+
+def _strategies_section(doc, cmp, tr, stage):
+    doc.heading("Controller strategies beyond the paper")
+    doc.para("Every controller pneuseat has (docs/controllers.md: the paper's passive seat, PID and PDD2; skyhook, "
+             "self-tuning and LQR), each with the shipped set's gains, on the same seeded EM3 floor "
+             f"({cmp.duration:g} s) and in a sine sweep at the study's level (`pneuseat compare`). The self-tuning "
+             "regulator keeps adapting, so its sine dwells rarely become exactly periodic and run to their time "
+             "limit (flagged; the value is the last period's).")
+    flagged = tr.flagged()
+    rows = []
+    for r in cmp.rows:
+        c = r["controller"]
+        iso = tr.isolation_above_hz[c]
+        rows.append([c, f"{r['seat_value']:.3f}", f"{r['a_w']:.3f}", f"{r['vdv']:.2f}", f"{100 * r['stroke_use']:.0f} %",
+                     str(r["end_stop_hits"]), f"{r['air_g_per_s']:.3f}", f"{r['air_power_w']:.1f}",
+                     f"{tr.resonance_hz[c]:.2f}", f"{tr.peak[c]:.2f}", "-" if iso is None else f"{iso:.2f}",
+                     str(len(flagged[c]))])
+    doc.table(["controller", "SEAT (EM3)", "seat a_w [m/s²]", "VDV [m/s^1.75]", "stroke used", "end-stop hits",
+               "air [g/s]", "air power [W]", "resonance [Hz]", "peak transmissibility", "isolates above [Hz]",
+               "flagged sweep points"], rows)
+    doc.figure(stage / "strategies_transmissibility.png", "Transmissibility of every controller strategy")
 
 
 def _machines(name: str) -> str:

@@ -1,0 +1,177 @@
+"""Self-tuning regulator: recursive least-squares identification of the seat on line, and pole placement.
+
+The paper's "future research". Every controller sample (digital, ``selftuning.sample_period``):
+
+1. **Identify** with recursive least squares and forgetting (:func:`rls_update`):
+   * the suspended mass m from the force balance m (a + g) = F, F the vertical force the cylinder's measured
+     pressure puts on the seat (eq 5 without friction, through the mechanism's lever ratio at the measured
+     height), a the accelerometer under the cushion: one parameter, regressor a + g (never zero: the weight keeps
+     it identifiable at rest);
+   * the chamber's pressure dynamics p_k - p_(k-1) = th1 (u_(k-1) - u_closed) + th2 (y_k - y_(k-1)): the
+     valve's gain th1 (Pa/V per sample) and the air spring's coefficient th2 (Pa/m, negative).
+2. **Place the poles** of the design model with these estimates (certainty equivalence, :func:`place_poles`):
+   dy/dt = v, m dv/dt = (A/n) (p - p_eq(m)) - (k/n^2) v, dp/dt = (th1/Ts) du + th2 v, with
+   du = -(k_y (y - y_ref) + k_v v + k_p (p - p_eq(m))): the characteristic polynomial
+   s^3 + (d + b k_p) s^2 + (d b k_p - a th2 + a b k_v) s + a b k_y (a = A/(n m), d = k/(n^2 m), b = th1/Ts)
+   is matched to (s + alpha)(s^2 + 2 zeta w s + w^2). The velocity fed back is the *absolute* one, integrated
+   from the accelerometer (skyhook's filter), so the placed damping acts against the seat's motion in space.
+3. The pressure reference p_eq(m_hat) carries the estimated mass at the reference height: after the operator's
+   mass changes, the seat re-centres as the mass estimate converges.
+"""
+
+import numpy as np
+from numba import njit
+
+from ..layout import (D_KPP, D_KV, D_KY, D_MA, D_MHAT, D_MP, D_MY, D_NSAMP, D_PC, D_PEQH, D_PM, D_PPREV, D_TH1,
+                      D_TH2, D_UPREV, D_YPREV, P_AREA, P_GACC, P_KIND, P_L, P_PATM, P_SMAX, P_SPRING, P_STR_ADAPT,
+                      P_STR_ALPHA, P_STR_AN, P_STR_CV, P_STR_LAMM, P_STR_LAMP, P_STR_M0, P_STR_MMAX, P_STR_MMIN,
+                      P_STR_SPRING0, P_STR_TH10, P_STR_TH1MIN, P_STR_TH20, P_STR_W, P_STR_ZETA, P_TS, P_UCLOSED,
+                      P_Y0, P_YREF, X_CF)
+from ..physics.kinematics import cylinder_length, lever_ratio
+
+#: Typical regressor sizes that set the initial covariances (P0 = (1 - lambda) / phi^2: the estimate moves with
+#: the forgetting memory from the first sample on): command deviation, V; height change per sample, m.
+PHI_U, PHI_Y = 0.5, 2.5e-4
+#: The covariance's trace is held below this multiple of its initial trace (no wind-up while unexcited).
+COV_CAP = 100.0
+
+
+@njit(cache=True)
+def rls_update(theta, cov, phi, y, lam, cap):
+    """One step of recursive least squares with exponential forgetting, in place; returns the prediction error.
+
+    theta (n,) the estimate, cov (n*n, row-major) its covariance, phi (n,) the regressor, y the measured output,
+    lam the forgetting factor (1: none), cap an upper bound on the covariance's trace (its wind-up while the
+    regressor is not exciting is limited by scaling it down). The model is y = phi . theta + e.
+    """
+    n = theta.size
+    pphi = np.zeros(n)
+    for i in range(n):
+        for j in range(n):
+            pphi[i] += cov[i * n + j] * phi[j]
+    den = lam
+    e = y
+    for i in range(n):
+        den += phi[i] * pphi[i]
+        e -= phi[i] * theta[i]
+    for i in range(n):
+        theta[i] += pphi[i] / den * e
+    tr = 0.0
+    for i in range(n):
+        for j in range(n):
+            cov[i * n + j] = (cov[i * n + j] - pphi[i] * pphi[j] / den) / lam
+        tr += cov[i * n + i]
+    if tr > cap:
+        for i in range(n * n):
+            cov[i] *= cap / tr
+    return e
+
+
+@njit(cache=True)
+def place_poles(a, d, b, gamma, c2, c1, c0):
+    """(k_y, k_v, k_p) giving the design model the characteristic polynomial s^3 + c2 s^2 + c1 s + c0.
+
+    a = A/(n m) (1/(Pa s^2) per m... force per pressure over mass), d = k/(n^2 m) (1/s), b the valve gain
+    (Pa/(V s)), gamma the air-spring coefficient dp/dy (Pa/m); see the module docstring.
+    """
+    kp = (c2 - d) / b
+    kv = (c1 - d * b * kp + a * gamma) / (a * b)
+    ky = c0 / (a * b)
+    return ky, kv, kp
+
+
+@njit(cache=True)
+def update_gains(d, P):
+    """The pole-placement gains and the pressure reference from the present estimates, into d."""
+    m = d[D_MHAT]
+    w, z, al = P[P_STR_W], P[P_STR_ZETA], P[P_STR_ALPHA]
+    c2 = al + 2.0 * z * w
+    c1 = w * w + 2.0 * z * w * al
+    c0 = al * w * w
+    ky, kv, kp = place_poles(P[P_STR_AN] / m, P[P_STR_CV] / m, d[D_TH1] / P[P_TS], d[D_TH2], c2, c1, c0)
+    d[D_KY], d[D_KV], d[D_KPP] = ky, kv, kp
+    d[D_PEQH] = P[P_PATM] + m * P[P_GACC] / P[P_STR_AN] + P[P_STR_SPRING0] / P[P_AREA]
+
+
+@njit(cache=True)
+def selftuning_init(d, P):
+    """Start from the nominal model: the designer's mass and the linearised valve gain and air spring."""
+    d[D_MHAT] = P[P_STR_M0]
+    d[D_PM] = (1.0 - P[P_STR_LAMM]) / P[P_GACC] ** 2
+    d[D_TH1], d[D_TH2] = P[P_STR_TH10], P[P_STR_TH20]
+    lp = 1.0 - P[P_STR_LAMP]
+    d[D_PC], d[D_PC + 1], d[D_PC + 2], d[D_PC + 3] = lp / PHI_U ** 2, 0.0, 0.0, lp / PHI_Y ** 2
+    update_gains(d, P)
+
+
+@njit(cache=True)
+def selftuning_sample(d, P):
+    """One identification and design step at a controller sample (the held measurements are in d)."""
+    if d[D_NSAMP] == 0.0:
+        selftuning_init(d, P)
+    elif P[P_STR_ADAPT] != 0.0:
+        g = P[P_GACC]
+        kind = int(P[P_KIND])
+        y = P[P_Y0] + d[D_MY]
+        s = cylinder_length(kind, P[P_L], y)
+        n = lever_ratio(kind, y, s)
+        force = (P[P_AREA] * (d[D_MP] - P[P_PATM]) - P[P_SPRING] * (s - P[P_SMAX])) / n
+        th = d[D_MHAT:D_MHAT + 1]
+        cov = d[D_PM:D_PM + 1]
+        phi = np.array([d[D_MA] + g])
+        rls_update(th, cov, phi, force, P[P_STR_LAMM], COV_CAP * (1.0 - P[P_STR_LAMM]) / g ** 2)
+        d[D_MHAT] = min(max(d[D_MHAT], P[P_STR_MMIN]), P[P_STR_MMAX])
+        th2 = d[D_TH1:D_TH1 + 2]
+        cov2 = d[D_PC:D_PC + 4]
+        phi2 = np.array([d[D_UPREV] - P[P_UCLOSED], d[D_MY] - d[D_YPREV]])
+        lp = 1.0 - P[P_STR_LAMP]
+        rls_update(th2, cov2, phi2, d[D_MP] - d[D_PPREV], P[P_STR_LAMP],
+                   COV_CAP * (lp / PHI_U ** 2 + lp / PHI_Y ** 2))
+        # keep the identified model physical: a valve that fills when opened, an air spring that stiffens
+        d[D_TH1] = max(d[D_TH1], P[P_STR_TH1MIN])
+        d[D_TH2] = min(max(d[D_TH2], 10.0 * P[P_STR_TH20]), 0.1 * P[P_STR_TH20])
+        update_gains(d, P)
+    d[D_PPREV] = d[D_MP]
+    d[D_YPREV] = d[D_MY]
+
+
+@njit(cache=True, inline="always")
+def selftuning_command(x, d, y_m, p_m, P):
+    """u = u_closed - (k_y (y - y_ref) + k_v v_abs + k_p (p - p_eq(m_hat))), V."""
+    return P[P_UCLOSED] - (d[D_KY] * (y_m - (P[P_YREF] - P[P_Y0])) + d[D_KV] * x[X_CF]
+                           + d[D_KPP] * (p_m - d[D_PEQH]))
+
+
+_CACHE: dict = {}
+
+
+def nominal_model(params, Ts: float) -> tuple[float, float, float, float, float, float]:
+    """(m0, th1_0, th2_0, A/n, k/n^2, c (s_ref - s_max)) of the design model at the reference height, from the
+    seat linearised as :func:`pneuseat.linearize.linearize` does (friction removed, the valve's kink weighted)."""
+    key = (params.tree.model_dump_json(), Ts)
+    if key not in _CACHE:  # one linearisation per parameter set (a batch builds a record per run)
+        if len(_CACHE) > 64:
+            _CACHE.clear()
+        _CACHE[key] = _nominal(params, Ts)
+    return _CACHE[key]
+
+
+def _nominal(params, Ts: float):
+    from ..linearize import _plant_part, _Setup
+    from ..layout import X_P, X_V
+
+    base = params.replace({"operator.model": "rigid", "control.valve_dynamics": "none", "levelling.mode": "off"},
+                          source="self-tuning design model")
+    s = _Setup(base, "passive", 1e-6)
+    plant = _plant_part(s, "zero-net-flow")
+    ip, iv = s.plant.index(X_P), s.plant.index(X_V)
+    m = params.seat.mass
+    a_n = plant.A[iv, ip] * m  # dv/dt per Pa = (A/n)/m
+    c_v = -plant.A[iv, iv] * m
+    th1 = plant.Bu[ip] * Ts
+    th2 = plant.A[ip, iv]
+    eq = s.eq
+    c = params.cylinder
+    spring0 = params.spring.stiffness * (eq.s - (c.min_length + c.stroke))
+    return m, th1, th2, a_n, c_v, spring0
+
