@@ -37,7 +37,9 @@ def sample_signals(t0, dt_out, out_x, out_d, P, out_aux, n):
     taken every ``dt_out`` from ``t0``: the same values :func:`~pneuseat.model.rhs` gives."""
     for i in prange(n):
         aux = np.empty(N_AUX)
-        signals(t0 + i * dt_out, out_x[i], _full_d(out_d[i]), P, aux)
+        # the kept discrete state is enough: signals reads no controller memory (a sampled controller's held
+        # command is kept; its held measurements are read by the controller's rates, in rhs, only)
+        signals(t0 + i * dt_out, out_x[i], out_d[i], P, aux)
         for j in range(N_AUX):
             out_aux[i, j] = aux[j]
         out_aux[i, A_MDOT_IN] = np.nan
