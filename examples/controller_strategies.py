@@ -24,7 +24,9 @@ def _row(name, tr, c, i2):
     iso = tr.isolation_above_hz[c]
     iso_txt = "none" if iso is None else "everywhere" if a[0] < 1.0 else f"{iso:.2f} Hz"
     loose = [f"{f:g}" for f, ok in zip(FREQS, tr.periodic[c]) if not ok]
-    return (f"{name:22s} {tr.resonance_hz[c]:6.2f} Hz {tr.peak[c]:6.3f} {a[i2]:7.3f} {iso_txt:>13s} "
+    res = tr.resonance_hz[c]
+    res_txt = "grid edge" if res <= FREQS[0] else f"{res:.2f} Hz"
+    return (f"{name:22s} {res_txt:>9s} {tr.peak[c]:6.3f} {a[i2]:7.3f} {iso_txt:>13s} "
             f"{int(tr.end_stop_hits[c].sum()):5d}  {', '.join(loose) or '-'}")
 
 
@@ -42,8 +44,8 @@ def main(show_plot=True):
     # the self-tuning regulator with its identification frozen at the nominal model: fixed-gain pole placement
     frozen = ps.transmissibility(params.replace({"selftuning.adapt": "off"}), ["selftuning"], FREQS, 1.0)
     print(_row("selftuning, adapt off", frozen, "selftuning", i2))
-    print("(resonance: the frequency of the largest alpha on the grid, the lowest one when the curve only falls; "
-          "a dwell that is not periodic\n gives alpha over the last periods of its 60 s)")
+    print("(resonance: the frequency of the largest alpha; 'grid edge' when that is the lowest frequency, i.e. no "
+          "resonance on the grid.\n A dwell that is not periodic gives alpha over the last periods of its 60 s)")
     print("sensors:")
     for c in CONTROLLERS:
         print(f"  {c:11s} {SENSORS[c]}")
