@@ -326,6 +326,16 @@ def linearize(params: ParameterSet, controller: str = "passive", kink: str = "ze
     return LinearModel(A, B, C, D, s.states, controller, s.eq)
 
 
+def design_plant(params: ParameterSet) -> tuple[_Setup, _PlantPart]:
+    """The plant a model-based controller (LQR, self-tuning) is designed on: ``params`` linearised as
+    :func:`linearize` does (friction removed, the valve's kink weighted), with the paper's rigid operator, an
+    ideal valve and no levelling, whatever ``params`` say (the rest is unmodelled dynamics for the design)."""
+    base = params.replace({"operator.model": "rigid", "control.valve_dynamics": "none", "levelling.mode": "off"},
+                          source="controller design model")
+    s = _Setup(base, "passive", 1e-6)
+    return s, _plant_part(s, "zero-net-flow")
+
+
 @dataclass(frozen=True)
 class OpenLoop:
     """The loop opened at the valve command: L(s) = C (sI - A)^-1 B + D, in the negative-feedback convention.

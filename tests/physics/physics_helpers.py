@@ -40,3 +40,17 @@ def trapezoid(y, x):
     out = np.zeros_like(y)
     out[1:] = np.cumsum(0.5 * (y[1:] + y[:-1]) * np.diff(x))
     return out
+
+
+def closed_loop_with_allpass(ol, a):
+    """Poles of the loop ``ol`` closed with the all-pass (a - s)/(a + s) (gain 1, lag 2 atan(w/a)) between the
+    controller's command and the valve: u_in = -v + 2 a w, w' = -a w + v, v = -C x (the loop closes with
+    du = -L du)."""
+    A, B, C = ol.A, ol.B, ol.C
+    n = A.shape[0]
+    M = np.zeros((n + 1, n + 1))
+    M[:n, :n] = A + B @ C
+    M[:n, n] = 2 * a * B[:, 0]
+    M[n, :n] = -C[0]
+    M[n, n] = -a
+    return np.linalg.eigvals(M)

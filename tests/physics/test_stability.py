@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 
 import pneuseat as ps
+from physics_helpers import closed_loop_with_allpass
 from pneuseat.errors import InputError
 from pneuseat.linearize import open_loop
 from pneuseat.stability import LOOP_GAINS, scale_gains, stability_map, stability_margins
@@ -116,17 +117,6 @@ def test_loop_zeros_and_the_high_gain_limit(paper):
     assert open_loop(paper, "passive").zeros().size == 0
 
 
-def _with_allpass(ol, a):
-    """Closed loop with (a - s)/(a + s) between the controller's command and the valve."""
-    A, B, C = ol.A, ol.B, ol.C
-    n = A.shape[0]
-    M = np.zeros((n + 1, n + 1))
-    M[:n, :n] = A + B @ C
-    M[:n, n] = 2 * a * B[:, 0]
-    M[n, :n] = -C[0]
-    M[n, n] = -a
-    return np.linalg.eigvals(M)
-
 
 @pytest.mark.parametrize("controller", ["pid", "pdd2"])
 def test_phase_margin_is_the_lag_that_makes_a_pole_on_the_axis(paper, controller):
@@ -138,7 +128,7 @@ def test_phase_margin_is_the_lag_that_makes_a_pole_on_the_axis(paper, controller
         wc = 2 * math.pi * c.freq_hz
         assert abs(ol(1j * wc)) == pytest.approx(1.0, abs=1e-9)
         if c.margin < 179.0:
-            ev = _with_allpass(ol, wc / math.tan(math.radians(c.margin) / 2))
+            ev = closed_loop_with_allpass(ol, wc / math.tan(math.radians(c.margin) / 2))
             near = ev[np.argmin(np.abs(ev - 1j * wc))]
             assert abs(near - 1j * wc) < 1e-6 * wc
     # delay margin: the smallest of PM_i / w_i

@@ -30,7 +30,7 @@ import numpy as np
 import pytest
 
 import pneuseat as ps
-from physics_helpers import static_friction
+from physics_helpers import closed_loop_with_allpass, static_friction
 from pneuseat.control.lqr import design_lqr
 from pneuseat.control.measure import SENSOR_PRESSURE, standard_normal
 from pneuseat.errors import InputError
@@ -123,18 +123,6 @@ def test_kernel_lqr_loop_has_the_separation_principle_poles(paper, lqr):
         assert np.min(np.abs(poles - w)) < 1e-4 * abs(w)
 
 
-def _with_allpass(ol, a):
-    """Closed loop with the all-pass (a - s)/(a + s) (gain 1, lag 2 atan(w/a)) between the controller's command and
-    the valve: u_in = -v + 2 a w, w' = -a w + v, v = -C x (the loop closes with du = -L du)."""
-    A, B, C = ol.A, ol.B, ol.C
-    n = A.shape[0]
-    M = np.zeros((n + 1, n + 1))
-    M[:n, :n] = A + B @ C
-    M[:n, n] = 2 * a * B[:, 0]
-    M[n, :n] = -C[0]
-    M[n, n] = -a
-    return np.linalg.eigvals(M)
-
 
 def test_lqr_stability_margins_are_reported_and_mean_what_they_say(paper):
     m = stability_margins(paper, "lqr")
@@ -155,7 +143,7 @@ def test_lqr_stability_margins_are_reported_and_mean_what_they_say(paper):
     # pole pair at +-j w_c
     wc = 2 * math.pi * m.gain_crossover_hz
     assert abs(ol(1j * wc)) == pytest.approx(1.0, abs=1e-9)
-    ev = _with_allpass(ol, wc / math.tan(math.radians(m.phase_margin_deg) / 2))
+    ev = closed_loop_with_allpass(ol, wc / math.tan(math.radians(m.phase_margin_deg) / 2))
     assert np.min(np.abs(ev - 1j * wc)) < 1e-6 * wc
 
 

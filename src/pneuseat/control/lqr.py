@@ -127,13 +127,10 @@ def design_lqr(params) -> LQRDesign:
 def _design(params) -> LQRDesign:
     from scipy.linalg import solve_continuous_are
 
-    from ..linearize import _plant_part, _Setup
+    from ..linearize import design_plant
     from ..layout import X_P, X_V, X_Y
 
-    base = params.replace({"operator.model": "rigid", "control.valve_dynamics": "none", "levelling.mode": "off"},
-                          source="LQR design model")
-    s = _Setup(base, "passive", 1e-6)
-    plant = _plant_part(s, "zero-net-flow")
+    s, plant = design_plant(params)
     idx = [s.plant.index(i) for i in (X_Y, X_V, X_P)]
     A = plant.A[np.ix_(idx, idx)]
     Bu = plant.Bu[idx]

@@ -157,13 +157,10 @@ def nominal_model(params, Ts: float) -> tuple[float, float, float, float, float,
 
 
 def _nominal(params, Ts: float):
-    from ..linearize import _plant_part, _Setup
+    from ..linearize import design_plant
     from ..layout import X_P, X_V
 
-    base = params.replace({"operator.model": "rigid", "control.valve_dynamics": "none", "levelling.mode": "off"},
-                          source="self-tuning design model")
-    s = _Setup(base, "passive", 1e-6)
-    plant = _plant_part(s, "zero-net-flow")
+    s, plant = design_plant(params)
     ip, iv = s.plant.index(X_P), s.plant.index(X_V)
     m = params.seat.mass
     a_n = plant.A[iv, ip] * m  # dv/dt per Pa = (A/n)/m
