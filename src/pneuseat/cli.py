@@ -836,7 +836,10 @@ def tune_cmd(
 def stability_cmd(
     controller: str = typer.Option("pid", help=f"Controller: {', '.join(c for c in CONTROLLERS if c != 'passive')} "
                                    "(passive has no loop: its poles only)."),
-    gains: str = typer.Option("kp,ki", help="Two gains of the controller's section to map, e.g. kp,ki or k1,k2."),
+    gains: Optional[str] = typer.Option(None, help="Two parameters of the controller's section to map, e.g. kp,ki "
+                                        "(default: pid kp,ki; pdd2 k1,k2; skyhook damping,k_ride; lqr "
+                                        "acceleration_weight,command_weight; selftuning "
+                                        "natural_frequency,damping_ratio)."),
     points: int = typer.Option(41, help="Grid points per gain of the stability map."),
     kink: str = typer.Option("zero-net-flow", help="Valve-kink gain rule of the linearisation: zero-net-flow or "
                              "mean (see docs/transmissibility.md)."),

@@ -199,10 +199,10 @@ class _Setup:
         rhs(0.0, x, d, self.held, self.dx, self.aux)
         return self.dx[self.plant].copy(), self.aux[A_QACC]
 
-    def ctrl_f(self, x, a, rec=None):
+    def ctrl_f(self, x, a, rec=None, d=None):
         rec = self.rec if rec is None else rec
         rec[P_EXC_Z] = a
-        rhs(0.0, x, self.d0, rec, self.dx, self.aux)
+        rhs(0.0, x, self.d0 if d is None else d, rec, self.dx, self.aux)
         return self.dx[self.ctrl].copy(), self.aux[A_URAW]
 
     def jac(self, fun, xs_idx, extra):
@@ -218,14 +218,21 @@ class _Setup:
             outs.append((qp - qm) / (2 * h))
         return np.array(cols).T.reshape(-1, len(xs_idx)), np.array(outs)
 
-    def with_gains(self, params: ParameterSet) -> np.ndarray:
-        """The record of ``params`` for :meth:`ctrl_f`: ``self.params`` (already linearised) with other controller
-        parameters, so the plant and the equilibrium are the same."""
+    def with_gains(self, params: ParameterSet) -> tuple[np.ndarray, np.ndarray]:
+        """The record and discrete state of ``params`` for :meth:`ctrl_f`: ``self.params`` (already linearised)
+        with other controller parameters, so the plant and the equilibrium are the same. The self-tuning
+        regulator's gains are those of its first sample from this record's design parameters."""
         rec, eq = build_record(params, self.controller, Rest(), 1.0, 0.0)
         if eq != self.eq:
             raise ValueError("the parameters change the equilibrium: the plant cannot be reused")
         rec[P_EXC_KIND] = EXC_CONST
-        return rec
+        d = self.d0.copy()
+        if self.controller == "selftuning":
+            from .control.selftuning import selftuning_init
+
+            selftuning_init(d, rec)
+            rec[P_TS] = 0.0
+        return rec, d
 
 
 @dataclass(frozen=True)
@@ -286,11 +293,12 @@ def _plant_part(s: _Setup, kink: str) -> _PlantPart:
 
 
 def _controller_part(s: _Setup, rec=None) -> _ControllerPart:
-    """The controller's command and states, linearised (they have no kink): du = K x + Ka a."""
+    """The controller's command and states, linearised (they have no kink): du = K x + Ka a. ``rec``: None (the
+    set's own gains) or a (record, discrete state) pair from :meth:`_Setup.with_gains`."""
     n = len(s.idx)
     if s.controller == "passive":
         return _ControllerPart(np.zeros((0, n)), np.zeros(0), np.zeros(n), 0.0)
-    f = s.ctrl_f if rec is None else (lambda x, a: s.ctrl_f(x, a, rec))
+    f = s.ctrl_f if rec is None else (lambda x, a: s.ctrl_f(x, a, *rec))
     Acx, Kx = s.jac(f, s.idx, (0.0,))
     ha = 1e-3
     fpc, upc = f(s.x0, ha)

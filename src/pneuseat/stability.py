@@ -21,13 +21,33 @@ from .errors import InputError
 from .linearize import OpenLoop, _assemble, _controller_part, _open_loop, _plant_part, _Setup
 from .params import ParameterSet
 
-#: The gains of each controller's loop: scaling all of them by k scales the open loop L by k.
-LOOP_GAINS = {"pid": ("pid.kp", "pid.ki", "pid.kd"), "pdd2": ("pdd2.k1", "pdd2.k2", "pdd2.k_level")}
+#: The gains of each controller's loop: scaling all of them by k scales the open loop L by k. Skyhook's force
+#: law enters the command only through its inner pressure loop's gain. LQR and self-tuning compute their gains
+#: from a design (weights, placed poles): scaling those does not scale L, so they have no entry here.
+LOOP_GAINS = {"pid": ("pid.kp", "pid.ki", "pid.kd"), "pdd2": ("pdd2.k1", "pdd2.k2", "pdd2.k_level"),
+              "skyhook": ("skyhook.pressure_gain",)}
 
-#: Controller parameters that set the operating point rather than a gain: a map over them would linearise about
-#: a state that is not an equilibrium.
+#: The levelling loop's gains on the valve command (every active controller but PID, whose levelling moves its
+#: set-point and so passes through the PID's own gains): scaled with the loop's when levelling is on.
+_LEVELLING_COMMAND_GAINS = ("levelling.gain_command", "levelling.gain_integral")
+
+#: The two parameters a map is drawn over when none are named: the ones a designer turns first.
+DEFAULT_MAP_GAINS = {"pid": ("kp", "ki"), "pdd2": ("k1", "k2"), "skyhook": ("damping", "k_ride"),
+                     "lqr": ("acceleration_weight", "command_weight"),
+                     "selftuning": ("natural_frequency", "damping_ratio")}
+
+#: Controller parameters that set the operating point, or that the linearisation does not see, rather than a
+#: gain: a map over them would linearise about a state that is not an equilibrium, or show nothing.
 _NOT_GAINS = {"pid.setpoint_offset": "moves the pressure set-point away from the equilibrium",
-              "pdd2.k3": "is the command at rest (the valve's closed position at the equilibrium)"}
+              "pdd2.k3": "is the command at rest (the valve's closed position at the equilibrium)",
+              "selftuning.sample_period": "is not seen by the linearisation (the regulator is linearised as "
+                                          "continuous)",
+              "selftuning.forgetting_mass": "is not seen by the linearisation (the identification is frozen at "
+                                            "the nominal model)",
+              "selftuning.forgetting_pressure": "is not seen by the linearisation (the identification is frozen "
+                                                "at the nominal model)",
+              "selftuning.adapt": "is not seen by the linearisation (the identification is frozen at the nominal "
+                                  "model)"}
 
 #: Power of s each gain multiplies (PID on p: I is 1/s, D is s; PDD2 on y: K2 is s, K1 is s^2), used to give a
 #: zero-valued gain a default range from its nonzero siblings and the passive natural frequency.
@@ -56,11 +76,18 @@ def _abscissa(poles: np.ndarray) -> float:
 
 
 def scale_gains(params, controller: str, k: float) -> ParameterSet:
-    """The set with every loop gain of ``controller`` (:data:`LOOP_GAINS`) multiplied by ``k``: L becomes k L."""
+    """The set with every loop gain of ``controller`` (:data:`LOOP_GAINS`, and the levelling loop's gains on the
+    command when levelling is on) multiplied by ``k``: L becomes k L."""
     params = _as_params(params)
     if controller not in LOOP_GAINS:
-        raise InputError(f"controller {controller!r} has no loop gains; choose one of: {', '.join(LOOP_GAINS)}")
-    return params.replace({g: k * params.get(g) for g in LOOP_GAINS[controller]}, source=f"gains x {k:g}")
+        why = (" (its gains come from its design: scale the loop of pneuseat.linearize.open_loop instead)"
+               if controller in ("lqr", "selftuning") else "")
+        raise InputError(f"controller {controller!r} has no loop gains to scale{why}; choose one of: "
+                         f"{', '.join(LOOP_GAINS)}")
+    names = list(LOOP_GAINS[controller])
+    if params.levelling.mode == "on" and controller != "pid":
+        names += _LEVELLING_COMMAND_GAINS
+    return params.replace({g: k * params.get(g) for g in names}, source=f"gains x {k:g}")
 
 
 # ---------------------------------------------------------------------------------------------------------------
@@ -336,9 +363,14 @@ def _gain_name(controller: str, g: str, names: list[str]) -> str:
 
 
 def _default_range(params: ParameterSet, name: str, n: int) -> tuple[np.ndarray, str]:
+    from .params.schema import within_schema
+
     v = float(params.get(name))
     if v != 0.0:
-        return np.geomspace(0.01 * v, 100.0 * v, n), "log"
+        lo, hi = 0.01 * v, 100.0 * v
+        if v > 0.0:
+            lo, hi = within_schema(name, lo, hi)  # a natural frequency of at most 20 Hz, a damping ratio <= 5
+        return np.geomspace(lo, hi, n), "log"
     # a zero gain: linear from 0 to 10x a natural value from a nonzero sibling gain and the passive frequency
     from .equilibrium import equilibrium
 
@@ -371,11 +403,13 @@ def _range(spec, params: ParameterSet, name: str, n: int) -> tuple[np.ndarray, s
     return np.linspace(lo, hi, n), "linear"
 
 
-def stability_map(params="paper", controller: str = "pid", gains=("kp", "ki"), ranges=None, n=(41, 41),
+def stability_map(params="paper", controller: str = "pid", gains=None, ranges=None, n=(41, 41),
                   kink: str = "zero-net-flow", rel_step: float = 1e-6) -> StabilityMap:
     """The spectral abscissa over a grid of two parameters of ``controller`` (:class:`StabilityMap`).
 
-    ``gains``: two names in the controller's section (``"kp"`` or ``"pid.kp"``). ``ranges``: None, a pair of
+    ``gains``: two names in the controller's section (``"kp"`` or ``"pid.kp"``); None: the controller's
+    :data:`DEFAULT_MAP_GAINS` (for LQR and self-tuning these are design parameters, weights or placed poles: the
+    map shows where the design, applied to the full linearised seat, is stable). ``ranges``: None, a pair of
     ranges or a mapping name -> range; a range is (low, high) (log spaced when both have one sign, else linear) or
     (low, high, "log" | "linear"); a missing range is 0.01x to 100x the set's value, log spaced (linear from 0 when
     the value is 0). ``n``: points per axis, an int or a pair. The plant is linearised once (the controller's
@@ -385,7 +419,9 @@ def stability_map(params="paper", controller: str = "pid", gains=("kp", "ki"), r
     params = _as_params(params)
     controller_code(controller)
     if controller == "passive":
-        raise InputError("controller 'passive' has no gains to map; choose pid or pdd2")
+        raise InputError(f"controller 'passive' has no gains to map; choose one of: {', '.join(DEFAULT_MAP_GAINS)}")
+    if gains is None:
+        gains = DEFAULT_MAP_GAINS[controller]
     gains = [g.strip() for g in gains.split(",")] if isinstance(gains, str) else list(gains)
     if len(gains) != 2:
         raise InputError(f"gains: give two parameter names; got {gains!r}")
@@ -437,7 +473,7 @@ def _abscissa_batch(mats: np.ndarray) -> np.ndarray:
     return re.max(axis=-1)
 
 
-def save_stability(params="paper", controller: str = "pid", gains=("kp", "ki"), out_dir=".", ranges=None,
+def save_stability(params="paper", controller: str = "pid", gains=None, out_dir=".", ranges=None,
                    n=(41, 41), kink: str = "zero-net-flow") -> dict:
     """Margins and map of ``controller`` written to ``out_dir``: ``stability_<controller>_map.png`` (the map),
     ``stability_<controller>_loop.png`` (Bode and Nyquist), ``stability_<controller>_map.csv``; returns

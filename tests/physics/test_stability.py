@@ -50,12 +50,15 @@ def test_characteristic_equation(paper, controller):
         assert abs(1.0 + ol(p)) < 1e-6
 
 
-@pytest.mark.parametrize("controller", ["pid", "pdd2"])
-def test_scaling_the_gains_scales_the_loop(paper, controller):
-    ol = open_loop(paper, controller)
+@pytest.mark.parametrize("levelling", ["off", "on"])
+@pytest.mark.parametrize("controller", ["pid", "pdd2", "skyhook"])
+def test_scaling_the_gains_scales_the_loop(paper, controller, levelling):
+    """The loop is linear in the gains of LOOP_GAINS (and in the levelling loop's command gains when it is on)."""
+    p = paper.replace({"levelling.mode": levelling})
+    ol = open_loop(p, controller)
     f = np.logspace(-2, 2, 30)
     for k in (0.3, 7.0):
-        olk = open_loop(scale_gains(paper, controller, k), controller)
+        olk = open_loop(scale_gains(p, controller, k), controller)
         np.testing.assert_allclose(olk.frequency_response(f), k * ol.frequency_response(f), rtol=1e-7)
 
 
@@ -264,7 +267,7 @@ def test_map_plot_and_bad_inputs(tmp_path, paper):
         stability_map(paper, "nope")
     with pytest.raises(ps.ParameterError):  # the end points are validated
         stability_map(paper, "pid", gains=("kp", "derivative_filter"), ranges=[None, (-1.0, 1.0)], n=3)
-    assert set(LOOP_GAINS) == {"pid", "pdd2"}
+    assert set(LOOP_GAINS) == {"pid", "pdd2", "skyhook"}
 
 
 def test_cli_stability_json_files_and_bad_input(tmp_path):

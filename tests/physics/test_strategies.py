@@ -538,3 +538,17 @@ def test_selftuning_is_digital_so_noise_needs_no_sample_period(paper):
     changes = np.nonzero(np.diff(u) != 0.0)[0] + 1
     assert changes.size > 0.8 * 0.5 / ts
     np.testing.assert_allclose(np.round(r.t[changes - 1] / ts) * ts, r.t[changes - 1], atol=1e-9)
+
+
+@pytest.mark.parametrize("controller", ["skyhook", "selftuning", "lqr"])
+def test_default_tolerance_is_close_to_a_tight_run(paper, controller):
+    """Convergence: at the default tolerances the operator's acceleration under a 2 Hz sine is within 2 % of its
+    amplitude of an rtol = atol = 1e-10 run. (The filter and observer states are a displacement and a velocity;
+    with the pressure's scale for them, skyhook's error was 24 % of the amplitude.)"""
+    from pneuseat.solve.options import SolverOptions
+
+    ex = ps.Sine(2.0, 1.0)
+    r = ps.simulate(paper, controller, ex, duration=8.0)
+    tight = ps.simulate(paper, controller, ex, duration=8.0, options=SolverOptions(rtol=1e-10, atol=1e-10))
+    q, qt = r["q_acc"], tight["q_acc"]
+    assert np.max(np.abs(q - qt)) < 0.02 * np.max(np.abs(qt))

@@ -7,6 +7,7 @@ model (:mod:`pneuseat.linearize`) by two algebraic Riccati equations (``scipy.li
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -140,14 +141,29 @@ def _design(params) -> LQRDesign:
     sc = np.array([1e-3, 1e-2, 1e3])  # small weights on every state (1 mm, 10 mm/s, 10 mbar ~ cost 1e-6 each)
     Q = w.acceleration_weight * np.outer(Ca, Ca) + np.diag([w.stroke_weight, 0.0, 0.0]) + 1e-6 * np.diag(1 / sc ** 2)
     R = float(w.command_weight)
-    X = solve_continuous_are(A, Bu.reshape(-1, 1), Q, np.array([[R]]))
-    K = (Bu @ X) / R
     Cm = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
     dt = 1e-3  # the noise levels are r.m.s. over a 1 kHz sample rate: intensity sigma^2 dt
     # process noise: the floor, and an error of the model's dp/dt (valve, air-flow and heat-flow errors): without
     # it the air mass the observer thinks the chamber holds is never corrected (a zero observer pole) and drifts
     W = w.floor_noise * np.outer(Ba, Ba) + np.diag([0.0, 0.0, PRESSURE_RATE_NOISE])
-    V = np.diag([w.stroke_noise ** 2, w.pressure_noise ** 2]) * dt
-    Y = solve_continuous_are(A.T, Cm.T, W, V)
-    L = Y @ Cm.T @ np.linalg.inv(V)
+    sigma = np.array([w.stroke_noise, w.pressure_noise])
+    # the measurements in units of their noise (V = dt I): the Riccati equation stays well conditioned for any
+    # noise levels, 1 um or 1 m alike
+    Cs = Cm / sigma[:, None]
+    why = "a gain or observer gain that is not finite"
+    try:
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore")
+            X = solve_continuous_are(A, Bu.reshape(-1, 1), Q, np.array([[R]]))
+            Y = solve_continuous_are(A.T, Cs.T, W, dt * np.eye(2))
+            K = (Bu @ X) / R
+            L = Y @ Cs.T / dt / sigma[None, :]
+        ok = bool(np.all(np.isfinite(K)) and np.all(np.isfinite(L)))
+    except (ValueError, np.linalg.LinAlgError) as exc:
+        ok, why = False, str(exc)
+    if not ok:
+        from ..errors import InputError
+
+        raise InputError(f"the LQR design has no solution for lqr = {w.model_dump()} ({why}); keep the weights "
+                         "and noise levels within a few decades of the shipped ones")
     return LQRDesign(A, Bu, Ba, Ca, Q, R, K, L, Cm)

@@ -26,7 +26,7 @@ from ..layout import (D_KPP, D_KV, D_KY, D_MA, D_MHAT, D_MP, D_MY, D_NSAMP, D_PC
                       D_TH2, D_UPREV, D_YPREV, P_AREA, P_GACC, P_KIND, P_L, P_PATM, P_SMAX, P_SPRING, P_STR_ADAPT,
                       P_STR_ALPHA, P_STR_AN, P_STR_CV, P_STR_LAMM, P_STR_LAMP, P_STR_M0, P_STR_MMAX, P_STR_MMIN,
                       P_STR_SPRING0, P_STR_TH10, P_STR_TH1MIN, P_STR_TH20, P_STR_W, P_STR_ZETA, P_TS, P_UCLOSED,
-                      P_Y0, P_YREF, X_CF)
+                      P_PEQ, P_Y0, P_YREF, X_CF)
 from ..physics.kinematics import cylinder_length, lever_ratio
 
 #: Typical regressor sizes that set the initial covariances (P0 = (1 - lambda) / phi^2: the estimate moves with
@@ -121,15 +121,16 @@ def selftuning_sample(d, P):
         phi = np.array([d[D_MA] + g])
         rls_update(th, cov, phi, force, P[P_STR_LAMM], COV_CAP * (1.0 - P[P_STR_LAMM]) / g ** 2)
         d[D_MHAT] = min(max(d[D_MHAT], P[P_STR_MMIN]), P[P_STR_MMAX])
-        th2 = d[D_TH1:D_TH1 + 2]
-        cov2 = d[D_PC:D_PC + 4]
-        phi2 = np.array([d[D_UPREV] - P[P_UCLOSED], d[D_MY] - d[D_YPREV]])
+        # grey box: the air spring's coefficient from the measured pressure (dp = -kappa p dV/V: proportional to
+        # p at the ride height), the valve's gain th1 alone by least squares on what the air spring leaves
+        d[D_TH2] = P[P_STR_TH20] * d[D_MP] / P[P_PEQ]
+        th1 = d[D_TH1:D_TH1 + 1]
+        cov1 = d[D_PC:D_PC + 1]
+        phi1 = np.array([d[D_UPREV] - P[P_UCLOSED]])
         lp = 1.0 - P[P_STR_LAMP]
-        rls_update(th2, cov2, phi2, d[D_MP] - d[D_PPREV], P[P_STR_LAMP],
-                   COV_CAP * (lp / PHI_U ** 2 + lp / PHI_Y ** 2))
-        # keep the identified model physical: a valve that fills when opened, an air spring that stiffens
+        rls_update(th1, cov1, phi1, d[D_MP] - d[D_PPREV] - d[D_TH2] * (d[D_MY] - d[D_YPREV]), P[P_STR_LAMP],
+                   COV_CAP * lp / PHI_U ** 2)
         d[D_TH1] = max(d[D_TH1], P[P_STR_TH1MIN])
-        d[D_TH2] = min(max(d[D_TH2], 10.0 * P[P_STR_TH20]), 0.1 * P[P_STR_TH20])
         update_gains(d, P)
     d[D_PPREV] = d[D_MP]
     d[D_YPREV] = d[D_MY]

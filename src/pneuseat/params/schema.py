@@ -329,3 +329,20 @@ def _check_valve(v: Valve) -> None:
         if (u <= v.u_closed and a_s > 0.0) or (u >= v.u_closed and a_e > 0.0):
             raise ValueError(f"valve table at {u:g} V: the supply port must be shut at and below valve.u_closed and "
                              "the exhaust port at and above it (a 3/3 valve with the closed centre at u_closed)")
+
+
+def within_schema(name: str, lo: float, hi: float) -> tuple[float, float]:
+    """The interval [lo, hi] narrowed to the allowed range of the float parameter ``name`` (dotted path), for
+    default search and map ranges (a natural frequency of at most 20 Hz, ...)."""
+    sec, key = name.split(".", 1)
+    field = ParamTree.model_fields[sec].annotation.model_fields[key]
+    for m in field.metadata:
+        for attr, is_upper in (("le", True), ("lt", True), ("ge", False), ("gt", False)):
+            bound = getattr(m, attr, None)
+            if bound is None:
+                continue
+            if is_upper and hi > bound > 0:
+                hi = bound * (1.0 - 1e-9) if attr == "lt" else bound
+            if not is_upper and 0 < lo < bound:
+                lo = bound * (1.0 + 1e-9) if attr == "gt" else bound
+    return lo, hi

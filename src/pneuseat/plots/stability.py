@@ -81,7 +81,7 @@ def plot_map(sm, path=None, show: bool = False):
         ax.set_yscale("log")
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
-    ax.set_title(f"{sm.controller} on the linearised seat: stable region over {sm.names[0]}, {sm.names[1]}")
+    ax.set_title(f"{sm.controller} on the linearised seat: stable region\nover {sm.names[0]} and {sm.names[1]}", fontsize=10)
     ax.legend(loc="best", fontsize=8, framealpha=0.9)
     fig.tight_layout()
     return _finish(fig, path, show)

@@ -150,6 +150,10 @@ def state_scale(params: ParameterSet, eq: Equilibrium, controller: str | None = 
     p0 = params.supply.pressure
     sc = np.ones(N_DYN)
     sc[X_Y], sc[X_V], sc[X_P], sc[X_T], sc[X_CI], sc[X_CF] = travel, 1.0, p0, params.supply.temperature, p0, p0
+    if controller in ("skyhook", "selftuning", "lqr"):
+        # their first two controller states are a displacement and a velocity (the accelerometer's integration
+        # through the high-pass; the LQR observer's y and dy/dt estimates), not pressures: the seat's own scales
+        sc[X_CI], sc[X_CF] = travel, 1.0
     # the operator's relative motions on the cushion and the body's spring: at most the static deflection g/w^2
     # and g/w for the rate (w the natural angular frequency of the operator's mass on that spring), so that the
     # tolerance on a stiff cushion's compression still resolves its force

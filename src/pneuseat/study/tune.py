@@ -30,6 +30,7 @@ from typing import Callable, Mapping, Sequence
 import numpy as np
 
 from ..errors import InputError, PneuseatError
+from ..params.schema import within_schema
 
 #: The gains tuned by default, per controller. ``pdd2.k3`` is not one: it is the command's constant term, which
 #: with the levelling term only moves the ride height (by (k3 - u_closed)/k_level), not the dynamics.
@@ -110,24 +111,6 @@ def _controller(controller) -> str:
     return controller
 
 
-def _within_schema(name: str, lo: float, hi: float) -> tuple[float, float]:
-    """Default bounds narrowed to the parameter's allowed range (a natural frequency of at most 20 Hz, ...)."""
-    from ..params.schema import ParamTree
-
-    sec, key = name.split(".", 1)
-    field = ParamTree.model_fields[sec].annotation.model_fields[key]
-    for m in field.metadata:
-        for attr, is_upper in (("le", True), ("lt", True), ("ge", False), ("gt", False)):
-            bound = getattr(m, attr, None)
-            if bound is None:
-                continue
-            if is_upper and hi > bound > 0:
-                hi = bound * (1.0 - 1e-9) if attr == "lt" else bound
-            if not is_upper and 0 < lo < bound:
-                lo = bound * (1.0 + 1e-9) if attr == "gt" else bound
-    return lo, hi
-
-
 def _gain_space(params, controller: str, gains, span: float, start: Mapping[str, float] | None) -> list[Gain]:
     """The gains to search: names (bounds start/span .. start*span around the parameter set's values) or a
     mapping name -> (lo, hi)."""
@@ -158,7 +141,7 @@ def _gain_space(params, controller: str, gains, span: float, start: Mapping[str,
                 raise InputError(f"gains: {name} = {value!r} in the parameter set, so no bounds follow from it "
                                  f"(searched in log space); give them: gains={{'{name}': (lo, hi)}}")
             lo, hi = value / span, value * span
-            lo, hi = _within_schema(name, lo, hi)
+            lo, hi = within_schema(name, lo, hi)
         else:
             try:
                 lo, hi = (float(b) for b in bounds)
