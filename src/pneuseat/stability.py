@@ -38,16 +38,15 @@ DEFAULT_MAP_GAINS = {"pid": ("kp", "ki"), "pdd2": ("k1", "k2"), "skyhook": ("dam
 
 #: Controller parameters that set the operating point, or that the linearisation does not see, rather than a
 #: gain: a map over them would linearise about a state that is not an equilibrium, or show nothing.
-_NOT_GAINS = {"pid.setpoint_offset": "moves the pressure set-point away from the equilibrium",
-              "pdd2.k3": "is the command at rest (the valve's closed position at the equilibrium)",
+_OFF_EQUILIBRIUM = "a map over it would linearise about a state that is not an equilibrium"
+_FROZEN = "the linearisation freezes the identification at the nominal model, so the map would be flat"
+_NOT_GAINS = {"pid.setpoint_offset": f"moves the pressure set-point away from the equilibrium: {_OFF_EQUILIBRIUM}",
+              "pdd2.k3": f"is the command at rest (the valve's closed position at the equilibrium): {_OFF_EQUILIBRIUM}",
               "selftuning.sample_period": "is not seen by the linearisation (the regulator is linearised as "
-                                          "continuous)",
-              "selftuning.forgetting_mass": "is not seen by the linearisation (the identification is frozen at "
-                                            "the nominal model)",
-              "selftuning.forgetting_pressure": "is not seen by the linearisation (the identification is frozen "
-                                                "at the nominal model)",
-              "selftuning.adapt": "is not seen by the linearisation (the identification is frozen at the nominal "
-                                  "model)"}
+                                          "continuous), so the map would be flat",
+              "selftuning.forgetting_mass": f"is a forgetting factor of the identification: {_FROZEN}",
+              "selftuning.forgetting_pressure": f"is a forgetting factor of the identification: {_FROZEN}",
+              "selftuning.adapt": f"switches the identification: {_FROZEN}"}
 
 #: Power of s each gain multiplies (PID on p: I is 1/s, D is s; PDD2 on y: K2 is s, K1 is s^2), used to give a
 #: zero-valued gain a default range from its nonzero siblings and the passive natural frequency.
@@ -357,8 +356,7 @@ def _gain_name(controller: str, g: str, names: list[str]) -> str:
         raise InputError(f"unknown gain {g!r}; choose from: "
                          f"{', '.join(n for n in names if n.startswith(controller + '.') and n not in _NOT_GAINS)}")
     if dotted in _NOT_GAINS:
-        raise InputError(f"{dotted} {_NOT_GAINS[dotted]}, not a loop gain: a map over it is not a linearisation "
-                         "about an equilibrium")
+        raise InputError(f"{dotted} is not a loop gain to map: it {_NOT_GAINS[dotted]}")
     return dotted
 
 
