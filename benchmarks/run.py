@@ -517,11 +517,19 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="fewer repetitions and subsets (about a minute)")
     ap.add_argument("--repeat", type=int, default=None, help="repetitions of each timing (default 5, quick 3)")
+    ap.add_argument("--rows", default="1,2,3,4,5", help="rows to measure, e.g. 1 or 1,4 (rows 2 and 3 also "
+                    "run row 1: they use the baseline's row-1 settings)")
     ap.add_argument("--child", help=argparse.SUPPRESS)
     a = ap.parse_args(argv)
     if a.child:
         return child(a.child)
     repeat = a.repeat or (3 if a.quick else 5)
+    try:
+        which = {int(r) for r in a.rows.split(",")}
+    except ValueError:
+        ap.error(f"--rows {a.rows!r}: give row numbers 1-5 separated by commas")
+    if not which or not which <= {1, 2, 3, 4, 5}:
+        ap.error(f"--rows {a.rows!r}: rows are 1-5")
     t_start = time.perf_counter()
     import pneuseat as ps
 
@@ -533,14 +541,19 @@ def main(argv=None):
     notes = []
     rows = []
     try:
-        r1, b1 = row1(params, worker, repeat, TOLS_QUICK if a.quick else TOLS, notes)
-        rows.append(r1)
-        rows += row2(params, worker, repeat, a.quick, b1, notes)
-        rows += row3(params, worker, repeat, a.quick, b1, notes)
+        if which & {1, 2, 3}:
+            r1, b1 = row1(params, worker, repeat, TOLS_QUICK if a.quick else TOLS, notes)
+            rows.append(r1)
+        if 2 in which:
+            rows += row2(params, worker, repeat, a.quick, b1, notes)
+        if 3 in which:
+            rows += row3(params, worker, repeat, a.quick, b1, notes)
     finally:
         worker.close()
-    rows += row4(1 if a.quick else 3, notes)
-    rows += row5(notes)
+    if 4 in which:
+        rows += row4(1 if a.quick else 3, notes)
+    if 5 in which:
+        rows += row5(notes)
     header = (f"pneuseat speed contract ({'--quick' if a.quick else 'default'} run, {repeat} interleaved "
               f"repetitions, medians)\n{machine()}\nbaseline: scipy solve_ivp on the pure-Python rhs "
               f"(NUMBA_DISABLE_JIT=1), faster of {'/'.join(METHODS)} at equal accuracy; reference: DOP853 at "

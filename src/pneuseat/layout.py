@@ -61,9 +61,10 @@ D_NSAMP = 11  # controller samples taken (indexes the pre-sampled sensor noise)
 # self-tuning regulator: recursive least-squares estimates and the pole-placement gains computed from them
 D_MHAT = 12  # estimated suspended mass, kg
 D_PM = 13    # its RLS covariance, kg^2 (per (m/s^2)^2 of regressor: see control/selftuning.py)
-D_TH1 = 14   # pressure model dp_k = th1 (u_{k-1} - u_closed) + th2 (y_k - y_{k-1}): th1, Pa/V
-D_TH2 = 15   # th2, Pa/m
-D_PC = 16    # their RLS covariance, 2 x 2 row-major: D_PC .. D_PC + 3
+D_TH1 = 14   # pressure model dp_k = th1 (u_{k-1} - u_closed) + th2 (y_k - y_{k-1}): th1, Pa/V (identified)
+D_TH2 = 15   # th2, Pa/m (from the measured pressure: the air spring's coefficient)
+D_PC = 16    # th1's RLS covariance
+D_RLS = 17   # scratch of the RLS updates (the regressor and the gain vector, one entry each), 17 .. 18
 D_PPREV = 20  # measured pressure at the previous sample, Pa
 D_YPREV = 21  # measured y - y0 at the previous sample, m
 D_UPREV = 22  # command applied since the previous sample, V

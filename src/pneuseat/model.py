@@ -9,6 +9,7 @@ import math
 
 from numba import njit
 
+from ._jit import kernel
 from .control.levelling import levelling_command, levelling_rates, levelling_setpoint
 from .control.lqr import lqr_command, lqr_observer_rates
 from .control.measure import measured
@@ -232,7 +233,7 @@ def spool_position(x, u, P):
     return saturate(P[P_UCLOSED] + x[X_UV], P)
 
 
-@njit(cache=True)
+@kernel
 def signals(t, x, d, P, aux):
     """The signals :func:`rhs` fills, without the port mass flows: the mechanics, the valve command and the
     chamber volume (what the guards and most outputs read; about half the cost of a right-hand side)."""
@@ -248,7 +249,7 @@ def signals(t, x, d, P, aux):
     aux[A_VOL] = chamber_volume(P[P_VDEAD], P[P_AREA], aux[A_S], P[P_SMIN])
 
 
-@njit(cache=True)
+@kernel
 def rhs(t, x, d, P, dx, aux):
     """dx/dt of the whole model at time t; also fills ``aux`` (see :mod:`pneuseat.layout`)."""
     signals(t, x, d, P, aux)  # the mechanics, the command, the volume: compiled once, shared with the probes

@@ -38,7 +38,8 @@ def _rls(phis, ys, lam, theta0, P0, cap=np.inf, theta=None, cov=None):
     cov = np.array(P0, float).ravel().copy() if cov is None else cov
     errs = np.empty(len(ys))
     for k, (phi, y) in enumerate(zip(phis, ys)):
-        errs[k] = rls_update(theta, cov, np.ascontiguousarray(phi, dtype=float), float(y), lam, cap)
+        errs[k] = rls_update(theta, cov, np.ascontiguousarray(phi, dtype=float), float(y), lam, cap,
+                             np.empty(theta.size))
     return theta, cov
 
 
@@ -71,7 +72,7 @@ def test_rls_recovers_a_known_system_and_equals_batch_least_squares(lam):
 
 def test_rls_returns_the_prediction_error():
     theta, cov = np.array([1.0, 2.0]), np.eye(2).ravel().copy()
-    e = rls_update(theta, cov, np.array([0.5, -1.0]), 3.0, 1.0, np.inf)
+    e = rls_update(theta, cov, np.array([0.5, -1.0]), 3.0, 1.0, np.inf, np.empty(2))
     assert e == pytest.approx(3.0 - (0.5 * 1.0 - 1.0 * 2.0))
 
 
@@ -105,8 +106,8 @@ def test_trace_cap_bounds_the_covariance_without_excitation():
     theta_u, cov_u = theta.copy(), cov.copy()
     traces = []
     for k in range(2000):
-        rls_update(theta, cov, zeros[k], float(junk[k]), lam, cap)
-        rls_update(theta_u, cov_u, zeros[k], float(junk[k]), lam, np.inf)
+        rls_update(theta, cov, zeros[k], float(junk[k]), lam, cap, np.empty(theta.size))
+        rls_update(theta_u, cov_u, zeros[k], float(junk[k]), lam, np.inf, np.empty(theta_u.size))
         traces.append(cov[0] + cov[3])
     assert max(traces) <= cap * (1 + 1e-12)
     assert cov_u[0] + cov_u[3] > 1e15  # what the cap prevents (the test would see a missing cap)

@@ -11,6 +11,7 @@ import math
 import numpy as np
 from numba import njit
 
+from .._jit import kernel
 from ..layout import (A_FRAMEACC, A_YACC, D_MA, D_MP, D_MV, D_MY, D_MYDD, P_NOISE_A, P_NOISE_P, P_NOISE_SEED,
                       P_NOISE_V, P_NOISE_Y, P_TS, X_P, X_V, X_Y)
 
@@ -45,7 +46,7 @@ def standard_normal(seed, k, i):
     return math.sqrt(-2.0 * math.log(u1)) * math.cos(2.0 * math.pi * u2)
 
 
-@njit(cache=True)
+@kernel
 def take_sample(k, x, d, P, aux):
     """Sample k of the sensors into the held measurements d[D_M*], with their noise; ``aux`` holds the live
     signals (a right-hand side at the sample instant filled it)."""

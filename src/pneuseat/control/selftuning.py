@@ -22,31 +22,33 @@ The paper's "future research". Every controller sample (digital, ``selftuning.sa
 import numpy as np
 from numba import njit
 
-from ..layout import (D_KPP, D_KV, D_KY, D_MA, D_MHAT, D_MP, D_MY, D_NSAMP, D_PC, D_PEQH, D_PM, D_PPREV, D_TH1,
+from .._jit import kernel
+from ..layout import (D_KPP, D_KV, D_KY, D_MA, D_MHAT, D_MP, D_MY, D_NSAMP, D_PC, D_PEQH, D_PM, D_PPREV, D_RLS, D_TH1,
                       D_TH2, D_UPREV, D_YPREV, P_AREA, P_GACC, P_KIND, P_L, P_PATM, P_SMAX, P_SPRING, P_STR_ADAPT,
                       P_STR_ALPHA, P_STR_AN, P_STR_CV, P_STR_LAMM, P_STR_LAMP, P_STR_M0, P_STR_MMAX, P_STR_MMIN,
                       P_STR_SPRING0, P_STR_TH10, P_STR_TH1MIN, P_STR_TH20, P_STR_W, P_STR_ZETA, P_TS, P_UCLOSED,
                       P_PEQ, P_Y0, P_YREF, X_CF)
 from ..physics.kinematics import cylinder_length, lever_ratio
 
-#: Typical regressor sizes that set the initial covariances (P0 = (1 - lambda) / phi^2: the estimate moves with
-#: the forgetting memory from the first sample on): command deviation, V; height change per sample, m.
-PHI_U, PHI_Y = 0.5, 2.5e-4
+#: Typical regressor size that sets the valve gain's initial covariance (P0 = (1 - lambda) / phi^2: the estimate
+#: moves with the forgetting memory from the first sample on): the command deviation, V.
+PHI_U = 0.5
 #: The covariance's trace is held below this multiple of its initial trace (no wind-up while unexcited).
 COV_CAP = 100.0
 
 
-@njit(cache=True)
-def rls_update(theta, cov, phi, y, lam, cap):
+@kernel
+def rls_update(theta, cov, phi, y, lam, cap, pphi):
     """One step of recursive least squares with exponential forgetting, in place; returns the prediction error.
 
     theta (n,) the estimate, cov (n*n, row-major) its covariance, phi (n,) the regressor, y the measured output,
     lam the forgetting factor (1: none), cap an upper bound on the covariance's trace (its wind-up while the
-    regressor is not exciting is limited by scaling it down). The model is y = phi . theta + e.
+    regressor is not exciting is limited by scaling it down), pphi (n,) scratch (the kernel allocates nothing).
+    The model is y = phi . theta + e.
     """
     n = theta.size
-    pphi = np.zeros(n)
     for i in range(n):
+        pphi[i] = 0.0
         for j in range(n):
             pphi[i] += cov[i * n + j] * phi[j]
     den = lam
@@ -67,7 +69,7 @@ def rls_update(theta, cov, phi, y, lam, cap):
     return e
 
 
-@njit(cache=True)
+@kernel
 def place_poles(a, d, b, gamma, c2, c1, c0):
     """(k_y, k_v, k_p) giving the design model the characteristic polynomial s^3 + c2 s^2 + c1 s + c0.
 
@@ -80,7 +82,7 @@ def place_poles(a, d, b, gamma, c2, c1, c0):
     return ky, kv, kp
 
 
-@njit(cache=True)
+@kernel
 def update_gains(d, P):
     """The pole-placement gains and the pressure reference from the present estimates, into d."""
     m = d[D_MHAT]
@@ -93,18 +95,18 @@ def update_gains(d, P):
     d[D_PEQH] = P[P_PATM] + m * P[P_GACC] / P[P_STR_AN] + P[P_STR_SPRING0] / P[P_AREA]
 
 
-@njit(cache=True)
+@kernel
 def selftuning_init(d, P):
     """Start from the nominal model: the designer's mass and the linearised valve gain and air spring."""
     d[D_MHAT] = P[P_STR_M0]
     d[D_PM] = (1.0 - P[P_STR_LAMM]) / P[P_GACC] ** 2
     d[D_TH1], d[D_TH2] = P[P_STR_TH10], P[P_STR_TH20]
     lp = 1.0 - P[P_STR_LAMP]
-    d[D_PC], d[D_PC + 1], d[D_PC + 2], d[D_PC + 3] = lp / PHI_U ** 2, 0.0, 0.0, lp / PHI_Y ** 2
+    d[D_PC] = lp / PHI_U ** 2
     update_gains(d, P)
 
 
-@njit(cache=True)
+@kernel
 def selftuning_sample(d, P):
     """One identification and design step at a controller sample (the held measurements are in d)."""
     if d[D_NSAMP] == 0.0:
@@ -116,20 +118,18 @@ def selftuning_sample(d, P):
         s = cylinder_length(kind, P[P_L], y)
         n = lever_ratio(kind, y, s)
         force = (P[P_AREA] * (d[D_MP] - P[P_PATM]) - P[P_SPRING] * (s - P[P_SMAX])) / n
-        th = d[D_MHAT:D_MHAT + 1]
-        cov = d[D_PM:D_PM + 1]
-        phi = np.array([d[D_MA] + g])
-        rls_update(th, cov, phi, force, P[P_STR_LAMM], COV_CAP * (1.0 - P[P_STR_LAMM]) / g ** 2)
+        phi, work = d[D_RLS:D_RLS + 1], d[D_RLS + 1:D_RLS + 2]
+        phi[0] = d[D_MA] + g
+        rls_update(d[D_MHAT:D_MHAT + 1], d[D_PM:D_PM + 1], phi, force, P[P_STR_LAMM],
+                   COV_CAP * (1.0 - P[P_STR_LAMM]) / g ** 2, work)
         d[D_MHAT] = min(max(d[D_MHAT], P[P_STR_MMIN]), P[P_STR_MMAX])
         # grey box: the air spring's coefficient from the measured pressure (dp = -kappa p dV/V: proportional to
         # p at the ride height), the valve's gain th1 alone by least squares on what the air spring leaves
         d[D_TH2] = P[P_STR_TH20] * d[D_MP] / P[P_PEQ]
-        th1 = d[D_TH1:D_TH1 + 1]
-        cov1 = d[D_PC:D_PC + 1]
-        phi1 = np.array([d[D_UPREV] - P[P_UCLOSED]])
-        lp = 1.0 - P[P_STR_LAMP]
-        rls_update(th1, cov1, phi1, d[D_MP] - d[D_PPREV] - d[D_TH2] * (d[D_MY] - d[D_YPREV]), P[P_STR_LAMP],
-                   COV_CAP * lp / PHI_U ** 2)
+        phi[0] = d[D_UPREV] - P[P_UCLOSED]
+        rls_update(d[D_TH1:D_TH1 + 1], d[D_PC:D_PC + 1], phi,
+                   d[D_MP] - d[D_PPREV] - d[D_TH2] * (d[D_MY] - d[D_YPREV]), P[P_STR_LAMP],
+                   COV_CAP * (1.0 - P[P_STR_LAMP]) / PHI_U ** 2, work)
         d[D_TH1] = max(d[D_TH1], P[P_STR_TH1MIN])
         update_gains(d, P)
     d[D_PPREV] = d[D_MP]

@@ -15,6 +15,7 @@ import math
 import numpy as np
 from numba import njit
 
+from .._jit import kernel
 from ..layout import (A_CONTACT, A_QACC, D_MODE, D_NEXT, D_ON, D_VSEG, VSEG_NONE, MODE_LITERAL, N_AUX, N_DYN, P_FRIC_LITERAL, P_GACC, P_ONAT,
                       P_TS, P_TSTEP, X_HC, X_HS, X_QQ, X_V, X_YI)
 from ..model import rhs
@@ -65,7 +66,7 @@ def _dense(x, c, theta, out):
         out[i] = x[i] + theta * (c[0, i] + theta * (c[1, i] + theta * (c[2, i] + theta * c[3, i])))
 
 
-@njit(cache=True)
+@kernel
 def _step(t, x, d, P, h, k, xs, xnew, err, aux_end):
     """One Dormand-Prince step from (t, x) with k[0] = f(t, x); fills k[1..6], xnew, err and aux at the end."""
     nx = x.size
@@ -117,7 +118,7 @@ def _fires(j, g_a, g_b):
     return j >= 1 and g_a == 0.0 and g_b < 0.0
 
 
-@njit(cache=True)
+@kernel
 def _locate(t, x, cf, h, d, P, j, a, b, ga, gb, xs, dx, aux, g):
     """Illinois root of guard j on the dense output for theta in (a, b]; returns theta on the g <= 0 side."""
     side = 0
@@ -151,7 +152,7 @@ def _locate(t, x, cf, h, d, P, j, a, b, ga, gb, xs, dx, aux, g):
     return b, n
 
 
-@njit(cache=True)
+@kernel
 def _first_event(t, x, cf, h, d, P, th_a, th_b, g_a, g_b, xs, dx, aux, g):
     """The earliest guard firing between theta_a and theta_b (guards g_a, g_b there): (guard, theta, rhs calls)."""
     ev, theta, nr = -1, th_b, 0
@@ -195,7 +196,7 @@ def _emit(j, x, d, out_x, out_d):
         out_d[j, i] = d[i]
 
 
-@njit(cache=True)
+@kernel
 def _period_end(t, x, steady, prev, res):
     """At the end of a period of the sine excitation: first harmonic, r.m.s. and mean height over it.
 
@@ -233,7 +234,7 @@ def integrate(x, d, P, t0, t_end, dt_out, rtol, atol, scale, h_max, probe_dt, ma
     """Integrate the model from t0 to t_end; ``x`` and ``d`` are advanced in place to the final state.
 
     Samples every dt_out go into out_x and out_d (state and discrete state; none if they have zero rows): the
-    signals at the samples are computed afterwards, in parallel, by :func:`.output.sample_signals`, which also
+    signals at the samples are computed afterwards, in one loop, by :func:`.output.sample_signals`, which also
     counts the end-stop hits and separations at them; a run without samples counts them at its step ends.
     The guards are looked at at the step's end and, unless bounds of the step's dense output show that none can
     fire inside it (:func:`.events.guards_clear_until`), at probes at most ``probe_dt`` apart inside it (cheaply,
@@ -243,23 +244,33 @@ def integrate(x, d, P, t0, t_end, dt_out, rtol, atol, scale, h_max, probe_dt, ma
     counters and flags (end-stop hits, separations, first invalid time), ``x_fail`` the state of a failed run.
     """
     nx = x.size
-    k = np.empty((7, nx))
-    cf = np.empty((4, nx))
-    xs = np.empty(nx)
-    xnew = np.empty(nx)
-    xe = np.empty(nx)
-    err = np.empty(nx)
-    dx = np.empty(nx)
-    aux = np.empty(N_AUX)
-    aux_end = np.empty(N_AUX)
-    aux_tmp = np.empty(N_AUX)
-    aux_loc = np.empty(N_AUX)
-    g_old = np.empty(3)
-    g_new = np.empty(3)
-    g_tmp = np.empty(3)
-    g_a = np.empty(3)
-    g_b = np.empty(3)
-    prev = np.zeros(10)
+    _integrate(x, d, P, t0, t_end, dt_out, rtol, atol, scale, h_max, probe_dt, max_steps, out_x, out_d, info,
+               x_fail, steady, steady_out, np.empty((17, nx)), np.empty((4, N_AUX)), np.empty((5, 3)), np.zeros(10))
+
+
+@kernel
+def _integrate(x, d, P, t0, t_end, dt_out, rtol, atol, scale, h_max, probe_dt, max_steps, out_x, out_d, info,
+               x_fail, steady, steady_out, work, auxw, gw, prev):
+    """:func:`integrate` on work arrays allocated by it (this loop runs without numba's reference counting,
+    :mod:`pneuseat._jit`): ``work`` (17, nx) the stages, dense-output coefficients and state scratch, ``auxw``
+    (4, N_AUX) signal scratch, ``gw`` (5, 3) guard values, ``prev`` (10,) zeros, the periods' figures."""
+    nx = x.size
+    k = work[0:7]
+    cf = work[7:11]
+    xs = work[11]
+    xnew = work[12]
+    xe = work[13]
+    err = work[14]
+    dx = work[15]
+    aux = auxw[0]
+    aux_end = auxw[1]
+    aux_tmp = auxw[2]
+    aux_loc = auxw[3]
+    g_old = gw[0]
+    g_new = gw[1]
+    g_tmp = gw[2]
+    g_a = gw[3]
+    g_b = gw[4]
     for i in range(N_INFO):
         info[i] = 0.0
     for i in range(steady_out.size):

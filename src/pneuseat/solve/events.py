@@ -5,6 +5,7 @@ import math
 import numpy as np
 from numba import njit
 
+from .._jit import kernel
 from ..layout import (A_FFS, A_FHOLD, A_SDOT, A_URAW, A_YACC_BREAK, CTRL_PASSIVE, CTRL_PID, D_MASS, D_MODE, D_ON,
                       D_UHELD, D_VSEG, MODE_LITERAL, P_CTRL, P_DVS, P_FRIC_LITERAL, P_KD, P_KI, P_KIND, P_KP, P_L, P_MASS2,
                       P_OFF_U, P_PEQ, P_PSET, P_TAUD, P_TAW, P_TS, P_UCLOSED, P_UMAX, P_UMIN, P_VALVE_N, P_Y0, VSEG_NONE, X_CF, X_CI,
@@ -18,13 +19,13 @@ from ..physics.valve import next_region, region_bounds, region_of
 from ..model import controller_command, rhs, saturate, signals
 
 
-@njit(cache=True)
+@kernel
 def _break_sign(aux):
     """Direction the piston would break away: against the friction that would have to hold it."""
     return -1.0 if aux[A_FHOLD] > 0.0 else 1.0
 
 
-@njit(cache=True)
+@kernel
 def guards(d, P, aux, g):
     """Event functions of the friction mode; an event fires when one goes from > 0 to <= 0.
 
@@ -53,7 +54,7 @@ def guards(d, P, aux, g):
         g[1] = mode * aux[A_SDOT]
 
 
-@njit(cache=True)
+@kernel
 def probe_guards(t, x, d, P, aux, g):
     """The guards at (t, x), as :func:`guards` after a full :func:`~pneuseat.model.rhs` would give them, computing
     only what they read: the integrator looks at them between step ends (at every output sample), so they must
@@ -109,7 +110,7 @@ def _positive_until(a0, a1, a2, a3, a4):
 _PIECES = 8
 
 
-@njit(cache=True)
+@kernel
 def guards_clear_until(x, cf, d, P):
     """How far (theta in [0, 1]) into a step no guard can fire, the step's dense output being x(theta) = x +
     theta (cf[0] + theta (cf[1] + theta (cf[2] + theta cf[3]))): the probes inside the step start there (1: none
@@ -152,13 +153,13 @@ def guards_clear_until(x, cf, d, P):
     return min(until, _positive_until(hi - c0, -c1, -c2, -c3, -c4))
 
 
-@njit(cache=True)
+@kernel
 def guards_clear(x, cf, d, P):
     """True when no guard can fire anywhere inside the step (see :func:`guards_clear_until`)."""
     return guards_clear_until(x, cf, d, P) >= 1.0
 
 
-@njit(cache=True)
+@kernel
 def choose_mode(aux):
     """Friction mode for a piston at rest: stick unless the holding force exceeds F_FS *and* the piston, once
     sliding, would move the way it breaks (then slip that way, against the friction that held it)."""
@@ -168,7 +169,7 @@ def choose_mode(aux):
     return sigma
 
 
-@njit(cache=True)
+@kernel
 def next_mode(mode, guard, aux):
     """The mode after guard ``guard`` of mode ``mode`` fired (see :func:`guards`).
 
@@ -182,7 +183,7 @@ def next_mode(mode, guard, aux):
     return choose_mode(aux)
 
 
-@njit(cache=True)
+@kernel
 def tracks_valve(d, P):
     """Whether the valve region is tracked: a continuous controller that is on, with the friction modes on and an
     ideal valve (with valve dynamics the flow areas follow the spool, a smooth state: nothing to locate)."""
@@ -190,19 +191,19 @@ def tracks_valve(d, P):
             and P[P_VDYN] == 0.0)
 
 
-@njit(cache=True)
+@kernel
 def valve_region(aux, P):
     """The valve region the present command lies in."""
     return region_of(aux[A_URAW], P, int(P[P_OFF_U]), int(P[P_VALVE_N]), P[P_UMIN], P[P_UMAX])
 
 
-@njit(cache=True)
+@kernel
 def valve_region_after(d, aux, P):
     """The valve region after the command left the present one (its guard fired)."""
     return next_region(d[D_VSEG], aux[A_URAW], P, int(P[P_OFF_U]), int(P[P_VALVE_N]), P[P_UMIN], P[P_UMAX])
 
 
-@njit(cache=True)
+@kernel
 def sample_controller(t, x, d, P, dx, aux):
     """One sample of a sampled controller: the sensors (with their pre-sampled noise) into the held
     measurements, the self-tuning regulator's identification and design step, then the command, computed and
@@ -230,7 +231,7 @@ def sample_controller(t, x, d, P, dx, aux):
         x[X_CF] = dp + (x[X_CF] - dp) * math.exp(-ts / P[P_TAUD])
 
 
-@njit(cache=True)
+@kernel
 def apply_time_events(t, t_on, t_mass, next_sample, x, d, P, dx, aux, eps):
     """Apply the time events due at t; return the next controller sample time (NaN: sample at once; inf: the
     controller is not sampled)."""

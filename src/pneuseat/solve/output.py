@@ -1,9 +1,13 @@
-"""The signals at the output samples, computed after the integration, in parallel.
+"""The signals at the output samples, computed after the integration.
 
 The integrator keeps, at each output sample, only the state and the discrete state (friction mode, controller
-on, mass, held command, valve region): with those the right-hand side is a pure function of the sample, so all
-samples are independent and go to the cores together, instead of one right-hand side per sample inside the
-sequential step loop.
+on, mass, held command, valve region): with those the right-hand side is a pure function of the sample, so the
+signals are computed afterwards in one tight loop over the samples, instead of one right-hand side per sample
+inside the sequential step loop.
+
+The loop is serial on purpose. Split over both cores it saved 8 % (0.81 against 0.88 ms for the 20,001 samples of
+a 20 s run), and numba's OpenMP worker threads then spin for a while after the parallel region, on the core the
+next run's integrator needs: back-to-back runs got slower, not faster (benchmarks/README.md).
 
 Two passes: :func:`sample_signals` fills every signal but the port mass flows (the mechanics, the valve command,
 the chamber volume: about half the cost of a right-hand side); :func:`sample_flows` adds the four mass flows when
@@ -12,8 +16,9 @@ they are asked for. :func:`count_flags` then counts the end-stop contacts and op
 """
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
+from .._jit import kernel
 from ..layout import N_D, A_CONTACT, A_MDOT_EXH, A_MDOT_IN, A_MDOT_OUT, A_MDOT_SUP, A_QACC, N_AUX, P_GACC
 from ..model import rhs, signals
 from .dopri import I_HITS, I_INVALID, I_NRHS, I_SEP
@@ -22,47 +27,40 @@ from .dopri import I_HITS, I_INVALID, I_NRHS, I_SEP
 FLOW_COLUMNS = (A_MDOT_IN, A_MDOT_OUT, A_MDOT_SUP, A_MDOT_EXH)
 
 
-@njit(cache=True)
-def _full_d(kept):
-    """A whole discrete state from its kept part (the controller memory, which no output signal reads, zero)."""
-    d = np.zeros(N_D)
-    for j in range(kept.size):
-        d[j] = kept[j]
-    return d
-
-
-@njit(cache=True, parallel=True)
+@kernel
 def sample_signals(t0, dt_out, out_x, out_d, P, out_aux, n):
     """Fill ``out_aux[:n]``, all but the mass-flow columns (NaN), from the samples ``out_x[:n]``, ``out_d[:n]``
     taken every ``dt_out`` from ``t0``: the same values :func:`~pneuseat.model.rhs` gives."""
-    for i in prange(n):
-        aux = np.empty(N_AUX)
+    for i in range(n):
         # the kept discrete state is enough: signals reads no controller memory (a sampled controller's held
         # command is kept; its held measurements are read by the controller's rates, in rhs, only)
+        aux = out_aux[i]
         signals(t0 + i * dt_out, out_x[i], out_d[i], P, aux)
-        for j in range(N_AUX):
-            out_aux[i, j] = aux[j]
-        out_aux[i, A_MDOT_IN] = np.nan
-        out_aux[i, A_MDOT_OUT] = np.nan
-        out_aux[i, A_MDOT_SUP] = np.nan
-        out_aux[i, A_MDOT_EXH] = np.nan
+        aux[A_MDOT_IN] = np.nan
+        aux[A_MDOT_OUT] = np.nan
+        aux[A_MDOT_SUP] = np.nan
+        aux[A_MDOT_EXH] = np.nan
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True)
 def sample_flows(t0, dt_out, out_x, out_d, P, out_aux, n):
     """Fill the mass-flow columns of ``out_aux[:n]`` (a full right-hand side per sample)."""
-    nx = out_x.shape[1]
-    for i in prange(n):
-        dx = np.empty(nx)
-        aux = np.empty(N_AUX)
-        rhs(t0 + i * dt_out, out_x[i], _full_d(out_d[i]), P, dx, aux)
+    _flows(t0, dt_out, out_x, out_d, P, out_aux, n, np.empty(out_x.shape[1]), np.empty(N_AUX), np.empty(N_D))
+
+
+@kernel
+def _flows(t0, dt_out, out_x, out_d, P, out_aux, n, dx, aux, d):
+    for i in range(n):
+        for j in range(d.size):  # the kept discrete state, the controller memory (which no signal reads) zero
+            d[j] = out_d[i, j] if j < out_d.shape[1] else 0.0
+        rhs(t0 + i * dt_out, out_x[i], d, P, dx, aux)
         out_aux[i, A_MDOT_IN] = aux[A_MDOT_IN]
         out_aux[i, A_MDOT_OUT] = aux[A_MDOT_OUT]
         out_aux[i, A_MDOT_SUP] = aux[A_MDOT_SUP]
         out_aux[i, A_MDOT_EXH] = aux[A_MDOT_EXH]
 
 
-@njit(cache=True)
+@kernel
 def count_flags(t0, dt_out, out_aux, n, first, P, flag_state, info):
     """Count into ``info`` the end-stop hits and separations starting at samples ``first..n-1``.
 
