@@ -244,7 +244,9 @@ def metrics(t, qacc, y, y_end, freq_hz, accel_amp, t_end, window=WINDOW_S):
     return {"alpha": abs(H) / accel_amp if accel_amp else 0.0, "H": [H.real, H.imag], "y_end": float(y_end),
             "y_amp": float(0.5 * (ys.max() - ys.min())) if ys.size else 0.0,
             "q_rms": float(np.sqrt(np.mean(q2))) if q2.size else 0.0,
-            "q_vdv": float((np.dot(q2, q2) * (t[1] - t[0])) ** 0.25) if q2.size > 1 else 0.0}
+            # a plain sum, not np.dot: BLAS's dot wakes OpenBLAS's worker threads, which then spin for a while on
+            # the other core (a hyperthread sibling here), slowing the next millisecond-long run by a third
+            "q_vdv": float((np.sum(q2 * q2) * (t[1] - t[0])) ** 0.25) if q2.size > 1 else 0.0}
 
 
 def run_job(job):

@@ -268,7 +268,7 @@ def row1(params, worker, repeat, tols, notes):
                      options=ps.SolverOptions(rtol=tol_of["pneuseat"], atol=tol_of["pneuseat"])).stats
     notes.append(f"  row 1 pneuseat: {st['accepted_steps']:,} steps ({st['rejected_steps']} rejected), "
                  f"{st['mode_switches']} mode switches, {st['guard_probes']:,} guard probes inside steps; its "
-                 f"rhs count includes the 20,001 output samples' signals (computed after the run, in parallel)")
+                 f"rhs count includes the 20,001 output samples' signals (computed after the run, in one pass)")
     ok = ratio >= 200.0 and chosen["pneuseat"] is not None
     row = Row("1", "20 s, 2 Hz sine, PID on at 5 s", f"{fmt_t(med['pneuseat'])} @{tol_of['pneuseat']:.0e}",
               f"{fmt_t(med[best])} {name(best)} @{tol_of[best]:.0e}", f"{ratio:.0f}x",

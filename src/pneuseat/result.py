@@ -60,8 +60,10 @@ SIGNALS = {
 class Result:
     """Signals sampled at a fixed rate, with flags.
 
-    ``aux_partial`` holds the auxiliary signals without the port mass flows, which :attr:`aux` (and the
-    ``mdot_*`` signals) add on first request from ``samples`` (t0, dt, states, discrete states, record).
+    The auxiliary signals (forces, accelerations, valve command, ...) are computed from ``samples`` (t0, dt,
+    states, discrete states, record) on the first request of one of them (:attr:`aux_partial`), the port mass
+    flows on the first request of one of those (:attr:`aux`); the operator's acceleration ``q_acc`` comes with
+    the run.
 
     ``invalid_from`` is the first time the operator's downward acceleration exceeded g (the paper's condition
     for leaving the seat): the model is not valid after it. ``end_stop_hits`` counts the bumper contacts,
@@ -70,7 +72,6 @@ class Result:
 
     t: np.ndarray
     x: np.ndarray
-    aux_partial: np.ndarray
     mode: np.ndarray
     info: np.ndarray
     params: object
@@ -80,19 +81,36 @@ class Result:
     equilibrium: object
     invalid_from: float | None = None
     samples: tuple | None = field(default=None, repr=False)
+    q_acc: np.ndarray | None = field(default=None, repr=False)
+    _aux: np.ndarray | None = field(default=None, repr=False)
+    _flows: bool = field(default=False, repr=False)
     _signals: dict = field(default_factory=dict, repr=False)
 
     @property
+    def aux_partial(self) -> np.ndarray:
+        """The auxiliary signals at the samples (columns: :mod:`pneuseat.layout`) without the port mass flows
+        (NaN there), computed on the first request (half a right-hand side per sample)."""
+        if self._aux is None:
+            from .layout import N_AUX
+            from .solve.output import sample_signals
+
+            t0, dt, xs, ds, rec = self.samples
+            self._aux = np.empty((xs.shape[0], N_AUX))
+            sample_signals(t0, dt, xs, ds, rec, self._aux, xs.shape[0])
+        return self._aux
+
+    @property
     def aux(self) -> np.ndarray:
-        """Every auxiliary signal at the samples (columns: :mod:`pneuseat.layout`); the port mass flows are
-        computed on the first request (a right-hand side per sample), the rest came with the run."""
-        if self.samples is not None:
+        """Every auxiliary signal at the samples (columns: :mod:`pneuseat.layout`), the port mass flows
+        included (computed on the first request: a right-hand side per sample)."""
+        aux = self.aux_partial
+        if not self._flows:
             from .solve.output import sample_flows
 
             t0, dt, xs, ds, rec = self.samples
-            sample_flows(t0, dt, xs, ds, rec, self.aux_partial, xs.shape[0])
-            self.samples = None
-        return self.aux_partial
+            sample_flows(t0, dt, xs, ds, rec, aux, xs.shape[0])
+            self._flows = True
+        return aux
 
     @property
     def end_stop_hits(self) -> int:
@@ -124,7 +142,7 @@ class Result:
 
     def _compute(self, name: str) -> np.ndarray:
         x = self.x
-        a = self.aux if name.startswith("mdot") else self.aux_partial
+        a = None  # an auxiliary signal: computed on request (below)
         cols = {"z": (a, A_Z), "z_vel": (a, A_ZVEL), "z_acc": (a, A_ZACC), "y_vel": (x, X_V),
                 "y_acc": (a, A_YACC), "s": (a, A_S), "q_acc": (a, A_QACC), "frame_acc": (a, A_FRAMEACC),
                 "cushion_w": (x, X_CUSH), "F_cushion": (a, A_FCUSH), "body_acc": (a, A_BODYACC), "p": (x, X_P), "T": (x, X_T),
@@ -140,9 +158,13 @@ class Result:
             return self.equilibrium.y + x[:, X_Y]
         if name == "mode":
             return self.mode
+        if name == "q_acc" and self.q_acc is not None:
+            return self.q_acc
         if name == "M":
             return x[:, X_P] * self.signal("V") / (self.params.air.gas_constant * x[:, X_T])
         arr, col = cols[name]
+        if arr is None:
+            arr = self.aux if name.startswith("mdot") else self.aux_partial
         return arr[:, col]
 
     def to_dataframe(self):

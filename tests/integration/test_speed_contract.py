@@ -95,3 +95,67 @@ def test_second_process_does_not_recompile():
     for name, st in second.items():
         assert st["misses"] == 0, f"{name} was compiled again in a second process: {st}"
         assert st["hits"] >= 1, f"{name} was not loaded from numba's cache: {st}"
+
+
+def test_hot_path_has_no_reference_counting():
+    """The kernel's hot functions are compiled without numba's reference counting (pneuseat._jit.kernel): their
+    machine code calls no NRT_incref/NRT_decref (atomic instructions that were > 80 % of a right-hand side).
+    An allocating change would not compile; this catches a function put back under plain njit. (numba cannot
+    inspect code it loaded from its cache, so the right-hand side is compiled afresh here with the dispatcher's
+    own options; the allocating wrapper ``integrate``, compiled so too, does count references.)"""
+    from numba import njit
+
+    from pneuseat import model
+    from pneuseat.layout import N_AUX, N_X
+    from pneuseat.solve import dopri, events, output
+
+    hot = (model.rhs, model.signals, events.guards, events.probe_guards, events.guards_clear_until,
+           events.apply_time_events, dopri._integrate, dopri._step, dopri._locate, output.scan_samples,
+           output.sample_signals, output.count_flags)
+    for fn in hot:
+        assert fn.targetoptions.get("_nrt") is False, f"{fn.__name__} is compiled with reference counting"
+    params = ps.load_params("paper")
+    rec, eq = build_record(params, "pid", ps.Sine(2.0, accel_amp=1.0), 1.0, 0.5)
+    x, d = initial_state(params, eq)
+
+    def fresh_ir(fn, *args):
+        opts = {k: v for k, v in fn.targetoptions.items() if k not in ("cache", "nopython")}
+        f = njit(**opts)(fn.py_func)
+        f(*args)
+        return f.inspect_llvm(f.signatures[0])
+
+    ir = fresh_ir(model.rhs, 0.0, x, d, rec, np.empty(N_X), np.empty(N_AUX))
+    assert "NRT_incref" not in ir and "NRT_decref" not in ir
+
+    def allocating(a):
+        return a.sum() + np.zeros(3).sum()
+
+    counted = njit(allocating)
+    counted(np.ones(3))
+    assert "NRT_decref" in counted.inspect_llvm(counted.signatures[0])  # the check can see reference counts
+
+
+def test_signals_are_computed_on_request_and_equal_the_full_pass():
+    """simulate keeps the operator's acceleration and the flags from one pass over the samples; the other
+    signals come on request and are the same numbers (the same compiled signals function)."""
+    from pneuseat.layout import A_MDOT_IN, A_QACC, N_AUX
+    from pneuseat.solve.dopri import I_HITS, I_INVALID, I_SEP
+    from pneuseat.solve.output import FLOW_COLUMNS, count_flags, sample_signals
+
+    p = ps.load_params("paper").replace({"cylinder.stroke": 0.06})  # short travel: end-stop hits to count
+    res = ps.simulate(p, "passive", ps.Sine(1.8, accel_amp=3.0), duration=6.0)
+    assert res._aux is None  # nothing computed yet but q_acc
+    t0, dt, xs, ds, rec = res.samples
+    full = np.empty((xs.shape[0], N_AUX))
+    sample_signals(t0, dt, xs, ds, rec, full, xs.shape[0])
+    info = np.zeros(res.info.size)
+    info[I_INVALID] = -1.0
+    count_flags(t0, dt, full, xs.shape[0], 0, rec, np.full(2, np.nan), info)
+    assert res.end_stop_hits == int(info[I_HITS]) > 0
+    assert res.separation_events == int(info[I_SEP])
+    assert np.array_equal(res["q_acc"], full[:, A_QACC])
+    assert res._aux is None  # q_acc did not need the others
+    kept = [j for j in range(N_AUX) if j not in FLOW_COLUMNS]
+    np.testing.assert_array_equal(res.aux_partial[:, kept], full[:, kept])
+    assert np.isnan(res.aux_partial[:, A_MDOT_IN]).all()  # the port flows: on their own request
+    assert np.isfinite(res["mdot_in"]).all() and np.isfinite(res.aux).all()

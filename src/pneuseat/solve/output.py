@@ -60,6 +60,20 @@ def _flows(t0, dt_out, out_x, out_d, P, out_aux, n, dx, aux, d):
         out_aux[i, A_MDOT_EXH] = aux[A_MDOT_EXH]
 
 
+@kernel(inline="always")
+def _flag(t, contact, sep, flag_state, info):
+    """One sample's end-stop contact and separation into ``info`` (counted where they start, in time order)."""
+    if flag_state[0] == flag_state[0]:  # not NaN: a previous sample to compare with
+        if contact == 1.0 and flag_state[0] == 0.0:
+            info[I_HITS] += 1.0
+        if sep == 1.0 and flag_state[1] == 0.0:
+            info[I_SEP] += 1.0
+            if info[I_INVALID] < 0.0:
+                info[I_INVALID] = t
+    flag_state[0] = contact
+    flag_state[1] = sep
+
+
 @kernel
 def count_flags(t0, dt_out, out_aux, n, first, P, flag_state, info):
     """Count into ``info`` the end-stop hits and separations starting at samples ``first..n-1``.
@@ -71,14 +85,20 @@ def count_flags(t0, dt_out, out_aux, n, first, P, flag_state, info):
     info[I_NRHS] += n
     g_acc = P[P_GACC]
     for i in range(first, n):
-        contact = 1.0 if out_aux[i, A_CONTACT] != 0.0 else 0.0
-        sep = 1.0 if out_aux[i, A_QACC] < -g_acc else 0.0
-        if flag_state[0] == flag_state[0]:  # not NaN: a previous sample to compare with
-            if contact == 1.0 and flag_state[0] == 0.0:
-                info[I_HITS] += 1.0
-            if sep == 1.0 and flag_state[1] == 0.0:
-                info[I_SEP] += 1.0
-                if info[I_INVALID] < 0.0:
-                    info[I_INVALID] = t0 + i * dt_out
-        flag_state[0] = contact
-        flag_state[1] = sep
+        _flag(t0 + i * dt_out, 1.0 if out_aux[i, A_CONTACT] != 0.0 else 0.0,
+              1.0 if out_aux[i, A_QACC] < -g_acc else 0.0, flag_state, info)
+
+
+@kernel
+def scan_samples(t0, dt_out, out_x, out_d, P, n, flag_state, info, q_acc, aux):
+    """:func:`count_flags` straight from the samples, without keeping their signals: each sample's signals go
+    into the scratch ``aux`` (N_AUX), the operator's acceleration into ``q_acc[:n]`` (the signal nearly every
+    use reads). The other signals are computed on request (:attr:`pneuseat.result.Result.aux_partial`): not
+    writing 29 columns saves the fresh memory they take, which the operating system must clear page by page."""
+    info[I_NRHS] += n
+    g_acc = P[P_GACC]
+    for i in range(n):
+        signals(t0 + i * dt_out, out_x[i], out_d[i], P, aux)
+        q_acc[i] = aux[A_QACC]
+        _flag(t0 + i * dt_out, 1.0 if aux[A_CONTACT] != 0.0 else 0.0, 1.0 if aux[A_QACC] < -g_acc else 0.0,
+              flag_state, info)

@@ -13,7 +13,7 @@ from ..params import ParameterSet, load_params
 from ..result import Result
 from .dopri import I_INVALID, I_NOUT, I_STATUS, I_TFAIL, MAX_STEPS, N_INFO, N_STEADY, N_STEADY_OUT, integrate
 from .options import SolverOptions
-from .output import count_flags, sample_signals
+from .output import scan_samples
 from .record import build_record, initial_state, state_scale
 
 
@@ -97,10 +97,9 @@ def simulate(params="paper", controller: str = "pid", excitation=None, duration:
             f"solver stopped at t = {info[I_TFAIL]:.6g} s: {why}; state y - y0 = {x_fail[X_Y]:.4g} m, "
             f"dy/dt = {x_fail[X_V]:.4g} m/s, p = {x_fail[X_P]:.6g} Pa, T = {x_fail[X_T]:.5g} K")
     n = int(info[I_NOUT])
-    out_aux = np.empty((n, N_AUX))
-    sample_signals(0.0, dt_out, out_x, out_d, rec, out_aux, n)
-    count_flags(0.0, dt_out, out_aux, n, 0, rec, np.full(2, np.nan), info)
-    return Result(t=dt_out * np.arange(n), x=out_x[:n], aux_partial=out_aux, mode=out_d[:n, D_MODE],
+    q_acc = np.empty(n)
+    scan_samples(0.0, dt_out, out_x, out_d, rec, n, np.full(2, np.nan), info, q_acc, np.empty(N_AUX))
+    return Result(t=dt_out * np.arange(n), x=out_x[:n], q_acc=q_acc, mode=out_d[:n, D_MODE],
                   info=info.copy(), samples=(0.0, dt_out, out_x[:n], out_d[:n], rec),
                   params=params, controller=controller, excitation=exc, on_at=float(on_at), equilibrium=eq,
                   invalid_from=float(info[I_INVALID]) if info[I_INVALID] >= 0 else None)

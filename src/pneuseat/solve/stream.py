@@ -143,7 +143,7 @@ def simulate_streamed(params, controller: str = "pid", excitation=None, duration
             totals[j] += info[j]
         if invalid is None and info[I_INVALID] >= 0:
             invalid = float(info[I_INVALID])
-        part = Result(t=t0 + dt_out * np.arange(first, m), x=out_x[first:m], aux_partial=out_aux[first:m],
+        part = Result(t=t0 + dt_out * np.arange(first, m), x=out_x[first:m], _aux=out_aux[first:m],
                       mode=out_d[first:m, D_MODE], info=info.copy(), params=params, controller=controller,
                       samples=(t0 + first * dt_out, dt_out, out_x[first:m], out_d[first:m], rec),
                       excitation=exc, on_at=float(on_at), equilibrium=eq)
