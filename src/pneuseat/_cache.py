@@ -21,7 +21,7 @@ def sources_hash() -> str:
     h = hashlib.sha256()
     for path in sorted(_ROOT.rglob("*.py")):
         data = path.read_bytes()
-        if b"@njit" in data or path.name == "layout.py":
+        if b"@njit" in data or b"@kernel" in data or path.name == "layout.py":
             h.update(str(path.relative_to(_ROOT)).encode())
             h.update(data)
     return h.hexdigest()

@@ -7,8 +7,6 @@ and orifice flows (eqs 8-9, Fig 2) -> chamber pressure and temperature (eqs 6-7)
 
 import math
 
-from numba import njit
-
 from ._jit import kernel
 from .control.levelling import levelling_command, levelling_rates, levelling_setpoint
 from .control.lqr import lqr_command, lqr_observer_rates
@@ -36,7 +34,7 @@ from .physics.spool import spool_rates
 from .physics.valve import flow_areas, region_areas
 
 
-@njit(cache=True, inline="always")
+@kernel
 def slip_acceleration(kind, P, y, s, n, mf, load, zdd, f_nf, ffc, sigma, literal_sign):
     """d2y/dt2 while sliding in direction sigma: kinetic seal friction -sigma F_C and the sliding-pair factor.
 
@@ -47,7 +45,7 @@ def slip_acceleration(kind, P, y, s, n, mf, load, zdd, f_nf, ffc, sigma, literal
     return (phi * f / n - load) / mf - zdd
 
 
-@njit(cache=True, inline="always")
+@kernel
 def mechanics(t, x, d, P, aux):
     """Seat acceleration d2y/dt2 from the forces, by friction mode; fills the mechanical aux signals.
 
@@ -153,7 +151,7 @@ def mechanics(t, x, d, P, aux):
     return ydd
 
 
-@njit(cache=True, inline="always")
+@kernel
 def controller_command(x, d, P, aux):
     """Unsaturated command of the selected controller from the measured signals (valve closed when off).
 
@@ -178,13 +176,13 @@ def controller_command(x, d, P, aux):
     return P[P_UCLOSED]
 
 
-@njit(cache=True, inline="always")
+@kernel
 def saturate(u, P):
     """Clip the command to the valve's range [u_min, u_max]."""
     return min(max(u, P[P_UMIN]), P[P_UMAX])
 
 
-@njit(cache=True, inline="always")
+@kernel
 def controller_rates(x, d, P, aux, u_raw, u_sat, dx):
     """Time derivatives of the controller's states into dx: the PID's integral and filter (held between the
     samples of a sampled PID, which updates them at its samples), the accelerometer's velocity filter (skyhook,
@@ -214,7 +212,7 @@ def controller_rates(x, d, P, aux, u_raw, u_sat, dx):
     dx[X_LEVI] = dli if d[D_ON] != 0.0 else 0.0
 
 
-@njit(cache=True, inline="always")
+@kernel
 def valve_command(x, d, P, aux):
     """(unsaturated, applied) valve command: the held sample of a sampled controller, else the controller's
     output clipped to the valve's range."""
@@ -224,7 +222,7 @@ def valve_command(x, d, P, aux):
     return u_raw, saturate(u_raw, P)
 
 
-@njit(cache=True, inline="always")
+@kernel
 def spool_position(x, u, P):
     """Where the valve's spool is, as the command it follows, V: the command itself (an ideal valve), or the
     state of its first- or second-order dynamics, clipped to the valve's range."""

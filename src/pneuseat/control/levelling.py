@@ -1,12 +1,11 @@
 """The slow ride-height (levelling) loop every active controller can use: it re-centres the seat after the
 operator's mass changes."""
 
-from numba import njit
-
+from .._jit import kernel
 from ..layout import P_CTRL, CTRL_PDD2, CTRL_PID, P_LEV_KI, P_LEV_KP, P_LEV_KU, P_LEV_ON, P_LEV_TAU, P_Y0, P_YREF
 
 
-@njit(cache=True, inline="always")
+@kernel
 def levelling_rates(y_m, yf, P):
     """(dy_f/dt, d(integral)/dt): the measured ride height y - y0 low-passed with the loop's time constant, and
     the integral of the filtered ride-height error y_ref - y_f (used by a pressure PID)."""
@@ -15,7 +14,7 @@ def levelling_rates(y_m, yf, P):
     return (y_m - yf) / P[P_LEV_TAU], (P[P_YREF] - P[P_Y0]) - yf
 
 
-@njit(cache=True, inline="always")
+@kernel
 def levelling_command(yf, yi, P):
     """Command added by the loop, V: gain_command (y_ref - y_f) + gain_integral * integral(y_ref - y_f) dt.
 
@@ -31,7 +30,7 @@ def levelling_command(yf, yi, P):
     return P[P_LEV_KU] * ((P[P_YREF] - P[P_Y0]) - yf) + ki * yi
 
 
-@njit(cache=True, inline="always")
+@kernel
 def levelling_setpoint(yi, P):
     """Shift of a pressure PID's set-point, Pa: gain_pressure * integral(y_ref - y_f) dt."""
     if P[P_LEV_ON] == 0.0:

@@ -11,8 +11,8 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
+from .._jit import kernel
 from ..layout import N_CTRL_TABLE, P_OFF_CTRL, P_PEQ, P_UCLOSED, P_Y0, P_YREF, X_C2, X_C3, X_CF, X_CI
 
 #: Offsets inside the LQR table: observer A (4 x 4, row-major), input column B (4), gain L (4 x 2), gain K (4).
@@ -23,7 +23,7 @@ _OBS = (X_CI, X_CF, X_C2, X_C3)
 PRESSURE_RATE_NOISE = 1.0e4 ** 2 * 1e-3  # observer states: estimates of y - y0, dy/dt, p - p_eq, T - T_eq
 
 
-@njit(cache=True, inline="always")
+@kernel
 def lqr_command(x, P):
     """u = u_closed - K (x_hat - x_ref), V, with x_ref = (dy, 0, r dy, 0), dy = y_ref - y0: the linearised
     seat's resting state at the reference height (r: the pressure deviation that holds it there, Pa/m)."""
@@ -34,7 +34,7 @@ def lqr_command(x, P):
                            + P[k + 3] * x[X_C3])
 
 
-@njit(cache=True, inline="always")
+@kernel
 def lqr_observer_rates(x, y_m, p_m, u, P, dx):
     """dx_hat/dt = A x_hat + B (u - u_closed) + L (m - C x_hat) into dx, with m = (y - y0, p - p_eq) measured."""
     o = int(P[P_OFF_CTRL])

@@ -59,7 +59,7 @@ def take_sample(k, x, d, P, aux):
     d[D_MA] = aux[A_FRAMEACC] + (sa * standard_normal(seed, k, SENSOR_ACC) if sa > 0.0 else 0.0)
 
 
-@njit(cache=True, inline="always")
+@kernel
 def measured(x, d, P, aux):
     """(y - y0, dy/dt, d2y/dt2, p, seat-frame acceleration) as the controller sees them: the held samples of a
     sampled controller, else the live signals (``aux`` must hold the mechanics)."""

@@ -1,11 +1,10 @@
 """PDD^2 regulator on the relative motion (paper eq 13) with the ride-height term eq 13 lacks."""
 
-from numba import njit
-
+from .._jit import kernel
 from ..layout import P_K1, P_K2, P_K3, P_KLEVEL, P_YREF
 
 
-@njit(cache=True, inline="always")
+@kernel
 def pdd2_command(y, dy, ddy, P):
     """u = K1 d2y/dt2 + K2 dy/dt + K3 (eq 13) + K_level (y_ref - y), V.
 

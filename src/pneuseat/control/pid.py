@@ -1,11 +1,10 @@
 """PID regulator on the chamber's gauge pressure (paper section 4: the regulator finally chosen)."""
 
-from numba import njit
-
+from .._jit import kernel
 from ..layout import P_KD, P_KI, P_KP, P_PEQ, P_TAUD, P_TAW, P_UCLOSED
 
 
-@njit(cache=True, inline="always")
+@kernel
 def pid_command(p, ci, cf, pset, P):
     """Unsaturated command u = u_closed + Kp e + Ki I + Kd de/dt, V, with e = (p_set - p_A) - (p - p_A).
 
@@ -20,7 +19,7 @@ def pid_command(p, ci, cf, pset, P):
     return P[P_UCLOSED] + P[P_KP] * e + P[P_KI] * ci + P[P_KD] * de
 
 
-@njit(cache=True, inline="always")
+@kernel
 def pid_rates(p, cf, u_raw, u_sat, pset, P):
     """(dI/dt, d(filter)/dt): integral of the error with back-calculation anti-windup, and the low-pass of p.
 

@@ -20,7 +20,6 @@ The paper's "future research". Every controller sample (digital, ``selftuning.sa
 """
 
 import numpy as np
-from numba import njit
 
 from .._jit import kernel
 from ..layout import (D_KPP, D_KV, D_KY, D_MA, D_MHAT, D_MP, D_MY, D_NSAMP, D_PC, D_PEQH, D_PM, D_PPREV, D_RLS, D_TH1,
@@ -136,7 +135,7 @@ def selftuning_sample(d, P):
     d[D_YPREV] = d[D_MY]
 
 
-@njit(cache=True, inline="always")
+@kernel
 def selftuning_command(x, d, y_m, p_m, P):
     """u = u_closed - (k_y (y - y_ref) + k_v v_abs + k_p (p - p_eq(m_hat))), V."""
     return P[P_UCLOSED] - (d[D_KY] * (y_m - (P[P_YREF] - P[P_Y0])) + d[D_KV] * x[X_CF]

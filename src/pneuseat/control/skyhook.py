@@ -1,11 +1,10 @@
 """Skyhook damping from the accelerometer under the cushion (Fig 3): a force against the seat's absolute velocity."""
 
-from numba import njit
-
+from .._jit import kernel
 from ..layout import P_PEQ, P_SKY_C, P_SKY_FP, P_SKY_KPI, P_SKY_KY, P_UCLOSED, P_Y0, P_YREF
 
 
-@njit(cache=True, inline="always")
+@kernel
 def velocity_filter_rates(a, w1, w2, wh):
     """(dw1/dt, dw2/dt) of the absolute-velocity estimate v = w2 from the measured acceleration a, 1/s.
 
@@ -16,7 +15,7 @@ def velocity_filter_rates(a, w1, w2, wh):
     return w2, a - wh * wh * w1 - 2.0 * wh * w2
 
 
-@njit(cache=True, inline="always")
+@kernel
 def skyhook_command(v_abs, y_m, p_m, P):
     """u = u_closed + k_p (p_d - p), V, with the pressure p_d that makes the seat force F = -c_sky v_abs +
     k_ride (y_ref - y) above the weight: p_d = p_eq + (n/A) F.

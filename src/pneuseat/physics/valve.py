@@ -1,9 +1,9 @@
 """The 3/3 proportional servo-valve's flow areas A_f(u) (paper Fig 2, missing: a table of the user's valve)."""
 
-from numba import njit
+from .._jit import kernel
 
 
-@njit(cache=True, inline="always")
+@kernel
 def flow_areas(u, P, off_u, off_sup, off_exh, n):
     """(supply-port area, exhaust-port area) in m^2 at the command voltage u, from the valve table in P.
 
@@ -26,7 +26,7 @@ def flow_areas(u, P, off_u, off_sup, off_exh, n):
     return a_s, a_e
 
 
-@njit(cache=True, inline="always")
+@kernel
 def region_of(u, P, off_u, n, u_min, u_max):
     """The valve region of a command u: -1 below u_min, n - 1 above u_max, else the table segment holding u."""
     if u < u_min:
@@ -39,7 +39,7 @@ def region_of(u, P, off_u, n, u_min, u_max):
     return float(j)
 
 
-@njit(cache=True, inline="always")
+@kernel
 def region_bounds(region, P, off_u, n, u_min, u_max):
     """(lo, hi) of the command within which a region's flow areas are one linear (or constant) function."""
     j = int(region)
@@ -50,7 +50,7 @@ def region_bounds(region, P, off_u, n, u_min, u_max):
     return max(P[off_u + j], u_min), min(P[off_u + j + 1], u_max)
 
 
-@njit(cache=True, inline="always")
+@kernel
 def region_areas(u, region, P, off_u, off_sup, off_exh, n, u_min, u_max):
     """(effective command, supply area, exhaust area) in a region, continued linearly past its ends.
 
@@ -71,7 +71,7 @@ def region_areas(u, region, P, off_u, off_sup, off_exh, n, u_min, u_max):
     return u, a_s, a_e
 
 
-@njit(cache=True, inline="always")
+@kernel
 def next_region(region, u, P, off_u, n, u_min, u_max):
     """The region the command enters when it leaves ``region``: the neighbour on the side it left by (skipping
     table segments that lie wholly outside [u_min, u_max]). Stepping by direction, not by value, keeps a command
