@@ -313,8 +313,10 @@ def _summary_table(summary: dict) -> Table:
 
 def _write_outputs(result, summary: dict, out_dir: Path, plots: bool) -> list[Path]:
     """Write everything into a hidden staging folder inside out_dir, then rename into place (summary.json last)."""
+    from .csvout import write_timeseries_csv
+
     with _staged(out_dir) as stage:
-        result.to_dataframe().to_csv(stage / "timeseries.csv", index=False, float_format="%.10g")
+        write_timeseries_csv(result.to_dataframe(), stage / "timeseries.csv")
         names = ["timeseries.csv"]
         if plots:
             names += [Path(p).name for p in result.plot(out_dir=stage)]

@@ -49,7 +49,7 @@ N_INFO = 12
 OK, MAX_STEPS, STEP_TOO_SMALL = 0, 1, 2
 
 
-@njit(cache=True, inline="always")
+@kernel
 def _dense_coeffs(k, h, c):
     """Coefficients of the step's continuous extension: x(theta) = x + theta (c0 + theta (c1 + theta (c2 + theta c3)))."""
     for i in range(k.shape[1]):
@@ -60,7 +60,7 @@ def _dense_coeffs(k, h, c):
             c[m, i] = h * acc
 
 
-@njit(cache=True, inline="always")
+@kernel
 def _dense(x, c, theta, out):
     for i in range(x.size):
         out[i] = x[i] + theta * (c[0, i] + theta * (c[1, i] + theta * (c[2, i] + theta * c[3, i])))
@@ -89,7 +89,7 @@ def _step(t, x, d, P, h, k, xs, xnew, err, aux_end):
         err[i] = h * acc
 
 
-@njit(cache=True, inline="always")
+@kernel
 def _error_norm(x, xnew, err, scale, rtol, atol):
     s = 0.0
     n = 0

@@ -3,7 +3,6 @@
 import math
 
 import numpy as np
-from numba import njit
 
 from .._jit import kernel
 from ..layout import (A_FFS, A_FHOLD, A_SDOT, A_URAW, A_YACC_BREAK, CTRL_PASSIVE, CTRL_PID, D_MASS, D_MODE, D_ON,
@@ -76,7 +75,7 @@ def probe_guards(t, x, d, P, aux, g):
     guards(d, P, aux, g)
 
 
-@njit(cache=True, inline="always")
+@kernel
 def _bernstein_min(a0, a1, a2, a3, a4):
     """A lower bound of a0 + a1 t + a2 t^2 + a3 t^3 + a4 t^4 over 0 <= t <= 1: the least of its Bernstein
     coefficients (the polynomial lies in their convex hull)."""
@@ -87,7 +86,7 @@ def _bernstein_min(a0, a1, a2, a3, a4):
     return min(a0, b1, b2, b3, b4)
 
 
-@njit(cache=True, inline="always")
+@kernel
 def _positive_until(a0, a1, a2, a3, a4):
     """How far into 0 <= t <= 1 the polynomial a0 + a1 t + ... + a4 t^4 is proven positive: 1 when it is on the
     whole interval, else the start of the first of 8 equal pieces on which its Bernstein bound fails."""

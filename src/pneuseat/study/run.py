@@ -13,6 +13,7 @@ from typing import Any, Callable
 
 import numpy as np
 
+from ..csvout import write_timeseries_csv
 from ..excitation import Sine
 from ..report import Document
 from ..solve.simulate import _as_params, simulate
@@ -129,7 +130,7 @@ def run_study(out_dir="pneuseat-study", params="paper", freq_hz: float = 2.0, on
                        on_at=on_at, options=options)
         summary = res.summary()
         figs = res.plot(out_dir=stage)
-        res.to_dataframe().to_csv(stage / "timeseries.csv", index=False, float_format="%.10g")
+        write_timeseries_csv(res.to_dataframe(), stage / "timeseries.csv")
         say("time run (Figs 4-6)", 1, 1)
         freqs = np.linspace(fmin, fmax, points)
         tr = transmissibility(params, ["passive", "pid"], freqs, params.excitation.accel_amp, method="both",
