@@ -405,8 +405,9 @@ def _integrate(x, d, P, t0, t_end, dt_out, rtol, atol, scale, h_max, probe_dt, m
                 t_last = t_new + eps
             while i_out < n_out and t0 + i_out * dt_out < t_last:
                 tk = t0 + i_out * dt_out
-                _dense(x, cf, min((tk - t) / h, 1.0), xs)
-                _emit(i_out, xs, d, out_x, out_d)
+                _dense(x, cf, min((tk - t) / h, 1.0), out_x[i_out])  # straight into the sample's row
+                for i in range(out_d.shape[1]):
+                    out_d[i_out, i] = d[i]
                 i_out += 1
             if n_out == 0:
                 contact_old, sep_old = _flags(t_new, aux_end, contact_old, sep_old, g_acc, info)
