@@ -20,7 +20,7 @@ from numba import njit
 
 from .._jit import kernel
 from ..layout import N_D, A_CONTACT, A_MDOT_EXH, A_MDOT_IN, A_MDOT_OUT, A_MDOT_SUP, A_QACC, N_AUX, P_GACC
-from ..model import rhs, signals
+from ..model import mechanics, rhs, signals
 from .dopri import I_HITS, I_INVALID, I_NRHS, I_SEP
 
 #: aux columns :func:`sample_signals` leaves out (NaN) and :func:`sample_flows` fills
@@ -91,14 +91,16 @@ def count_flags(t0, dt_out, out_aux, n, first, P, flag_state, info):
 
 @kernel
 def scan_samples(t0, dt_out, out_x, out_d, P, n, flag_state, info, q_acc, aux):
-    """:func:`count_flags` straight from the samples, without keeping their signals: each sample's signals go
-    into the scratch ``aux`` (N_AUX), the operator's acceleration into ``q_acc[:n]`` (the signal nearly every
-    use reads). The other signals are computed on request (:attr:`pneuseat.result.Result.aux_partial`): not
-    writing 29 columns saves the fresh memory they take, which the operating system must clear page by page."""
+    """:func:`count_flags` straight from the samples, without keeping their signals: each sample's mechanics
+    (:func:`~pneuseat.model.mechanics`, the part of the signals that the operator's acceleration and the end-stop
+    contact need) go into the scratch ``aux`` (N_AUX), the operator's acceleration into ``q_acc[:n]`` (the
+    signal nearly every use reads). The other signals are computed on request
+    (:attr:`pneuseat.result.Result.aux_partial`): not writing 29 columns saves the fresh memory they take, which
+    the operating system must clear page by page."""
     info[I_NRHS] += n
     g_acc = P[P_GACC]
     for i in range(n):
-        signals(t0 + i * dt_out, out_x[i], out_d[i], P, aux)
+        mechanics(t0 + i * dt_out, out_x[i], out_d[i], P, aux)  # all that q_acc and the contact need
         q_acc[i] = aux[A_QACC]
         _flag(t0 + i * dt_out, 1.0 if aux[A_CONTACT] != 0.0 else 0.0, 1.0 if aux[A_QACC] < -g_acc else 0.0,
               flag_state, info)
