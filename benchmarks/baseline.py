@@ -131,7 +131,7 @@ def simulate_events(rec, x0, d0, scale, t_end, method="RK45", rtol=1e-6, atol=1e
     eps = 1e-12 * max(1.0, abs(t_end))
     t = 0.0
     t_on, t_mass = P[L.P_ONAT], P[L.P_TSTEP]
-    apply_time_events(t, t_on, t_mass, np.inf, x, d, P, dx, aux, eps)
+    apply_time_events(t, t_on, t_mass, np.inf, x, d, P, dx, aux, eps, None)
     if literal:
         d[L.D_MODE] = L.MODE_LITERAL
     elif math.isnan(d[L.D_MODE]):
@@ -216,7 +216,7 @@ def simulate_events(rec, x0, d0, scale, t_end, method="RK45", rtol=1e-6, atol=1e
         else:
             t, y = t_stop, np.array(sol.y[:, -1], dtype=float)
             x[:nd] = y
-            apply_time_events(t, t_on, t_mass, np.inf, x, d, P, dx, aux, eps)
+            apply_time_events(t, t_on, t_mass, np.inf, x, d, P, dx, aux, eps, None)
             y = x[:nd].copy()
     return {"t": np.array(out_t), "y": np.array(out_y).reshape(-1, nd), "qacc": np.array(out_q),
             "mode": np.array(out_m), "x_end": y, "nfev": count[0], "events": n_events,

@@ -16,7 +16,7 @@ from .layout import N_D, N_X
 from .linearize import linearize
 from .solve.batch import dwell_batch
 from .solve.dopri import (I_HITS, I_NRHS, I_SEP, I_STATUS, N_INFO, N_STEADY, N_STEADY_OUT, R_AC, R_AS,
-                          R_CONVERGED, R_RMS, R_TSTOP, S_COUNT, S_PERIOD, S_TMIN, S_TOL, S_YTOL)
+                          R_CONVERGED, R_RMS, R_TSTOP, S_COUNT, S_PERIOD, S_TMIN, S_TOL, S_YTOL, sampler_arg)
 from .solve.options import SolverOptions
 from .solve.record import build_record, initial_state, state_scale
 
@@ -193,7 +193,7 @@ def _nonlinear(params, controllers, f, level, opts, dwell, progress, chunk, by_d
         inf_c, res_c, x_c = np.zeros((sel.size, N_INFO)), np.zeros((sel.size, N_STEADY_OUT)), \
             np.zeros((sel.size, N_X))
         dwell_batch(R[sel], X0[sel], D0[sel], TE[sel], opts.rtol, opts.atol, SC[sel], opts.h_max, opts.probe_dt, opts.max_steps,
-                    ST[sel], inf_c, res_c, x_c)
+                    ST[sel], inf_c, res_c, x_c, sampler_arg(R[sel]))
         info[sel], res[sel], xout[sel] = inf_c, res_c, x_c
         if progress is not None:
             progress(min(k + chunk, n), n)

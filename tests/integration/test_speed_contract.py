@@ -159,3 +159,33 @@ def test_signals_are_computed_on_request_and_equal_the_full_pass():
     np.testing.assert_array_equal(res.aux_partial[:, kept], full[:, kept])
     assert np.isnan(res.aux_partial[:, A_MDOT_IN]).all()  # the port flows: on their own request
     assert np.isfinite(res["mdot_in"]).all() and np.isfinite(res.aux).all()
+
+
+def test_unsampled_variant_refuses_a_sampled_controller():
+    """integrate(..., sampler=None) is compiled without the controller samples (numba prunes that branch, so a
+    continuous run never compiles the sensors, noise and self-tuning code). Given a sampled controller it stops at
+    once with status NOT_SAMPLED instead of running it unsampled; sampler_arg picks the right variant."""
+    from pneuseat.layout import N_D_OUT
+    from pneuseat.solve.dopri import I_STATUS, N_INFO, N_STEADY, N_STEADY_OUT, NOT_SAMPLED, integrate, sampler_arg
+
+    params = ps.load_params("paper")
+    runs = {}
+    for controller, ts in (("pid", 0.0), ("pid", 0.001), ("selftuning", 0.0), ("passive", 0.001)):
+        p = params.replace({"control.sample_period": ts})
+        rec, eq = build_record(p, controller, ps.Sine(2.0, accel_amp=1.0), 1.0, 0.2)
+        runs[(controller, ts)] = (rec, eq, p)
+    assert sampler_arg(runs[("pid", 0.0)][0]) is None and sampler_arg(runs[("passive", 0.001)][0]) is None
+    assert sampler_arg(runs[("pid", 0.001)][0]) == 1.0 and sampler_arg(runs[("selftuning", 0.0)][0]) == 1.0
+    assert sampler_arg(np.stack([runs[("pid", 0.0)][0], runs[("pid", 0.001)][0]])) == 1.0  # a batch: any
+    for key in (("pid", 0.001), ("selftuning", 0.0)):
+        rec, eq, p = runs[key]
+        x, d = initial_state(p, eq)
+        info = np.zeros(N_INFO)
+        integrate(x, d, rec, 0.0, 1.0, 0.01, 1e-6, 1e-6, state_scale(p, eq, key[0]), 0.02, 1e-3, 10 ** 6,
+                  np.empty((101, x.size)), np.empty((101, N_D_OUT)), info, np.zeros(x.size), np.zeros(N_STEADY),
+                  np.zeros(N_STEADY_OUT), None)
+        assert info[I_STATUS] == NOT_SAMPLED, key
+    # through the public API each runs, in its own variant
+    for controller, ts in runs:
+        assert ps.simulate(runs[(controller, ts)][2], controller, ps.Sine(2.0, accel_amp=1.0), duration=1.0,
+                           on_at=0.2).t.size == 1001

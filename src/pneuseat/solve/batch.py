@@ -13,11 +13,12 @@ from .dopri import N_INFO, N_STEADY_OUT, integrate
 
 @njit(cache=True, parallel=True)
 def dwell_batch(records, x0, d0, t_end, rtol, atol, scale, h_max, probe_dt, max_steps, steady, info_out, steady_out,
-                x_out):
+                x_out, sampler):
     """Integrate run i from x0[i], d0[i] with record records[i] until t_end[i] or periodic steady state.
 
     Each run writes its counters to info_out[i], its last-period figures to steady_out[i] and its final state to
-    x_out[i]. Runs are independent, so they go to the cores in parallel.
+    x_out[i]. Runs are independent, so they go to the cores in parallel. ``sampler``:
+    :func:`.dopri.sampler_arg` of the records.
     """
     n = records.shape[0]
     nx = x0.shape[1]
@@ -30,7 +31,7 @@ def dwell_batch(records, x0, d0, t_end, rtol, atol, scale, h_max, probe_dt, max_
         x_fail = np.empty(nx)
         res = np.empty(N_STEADY_OUT)
         integrate(x, d, records[i], 0.0, t_end[i], 1.0, rtol, atol, scale[i], h_max, probe_dt, max_steps, out_x, out_d,
-                  info, x_fail, steady[i], res)
+                  info, x_fail, steady[i], res, sampler)
         for j in range(N_INFO):
             info_out[i, j] = info[j]
         for j in range(N_STEADY_OUT):

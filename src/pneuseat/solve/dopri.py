@@ -17,7 +17,7 @@ from numba import njit
 
 from .._jit import kernel
 from ..layout import (A_CONTACT, A_QACC, D_MODE, D_NEXT, D_ON, D_VSEG, VSEG_NONE, MODE_LITERAL, N_AUX, N_DYN, P_FRIC_LITERAL, P_GACC, P_ONAT,
-                      P_TS, P_TSTEP, X_HC, X_HS, X_QQ, X_V, X_YI)
+                      P_TS, P_TSTEP, X_HC, X_HS, X_QQ, X_V, X_YI, CTRL_PASSIVE, P_CTRL)
 from ..model import rhs
 from .events import (apply_time_events, choose_mode, guards, guards_clear_until, next_mode, probe_guards, tracks_valve, valve_region,
                      valve_region_after)
@@ -46,7 +46,7 @@ Q = np.array([
 # info[] layout returned by integrate()
 I_STATUS, I_TFAIL, I_NRHS, I_NACC, I_NREJ, I_NEVENT, I_HITS, I_SEP, I_INVALID, I_NOUT, I_NVALVE, I_NPROBE = range(12)
 N_INFO = 12
-OK, MAX_STEPS, STEP_TOO_SMALL = 0, 1, 2
+OK, MAX_STEPS, STEP_TOO_SMALL, NOT_SAMPLED = 0, 1, 2, 3
 
 
 @kernel
@@ -230,7 +230,7 @@ def _period_end(t, x, steady, prev, res):
 
 @njit(cache=True)
 def integrate(x, d, P, t0, t_end, dt_out, rtol, atol, scale, h_max, probe_dt, max_steps, out_x, out_d, info,
-              x_fail, steady, steady_out):
+              x_fail, steady, steady_out, sampler):
     """Integrate the model from t0 to t_end; ``x`` and ``d`` are advanced in place to the final state.
 
     Samples every dt_out go into out_x and out_d (state and discrete state; none if they have zero rows): the
@@ -242,15 +242,27 @@ def integrate(x, d, P, t0, t_end, dt_out, rtol, atol, scale, h_max, probe_dt, ma
     With ``steady[S_PERIOD] > 0`` the run stops early once the response to the sine excitation is periodic
     (see :func:`_period_end`); ``steady_out`` receives the last period's figures. ``info`` receives the status,
     counters and flags (end-stop hits, separations, first invalid time), ``x_fail`` the state of a failed run.
+    ``sampler``: :func:`sampler_arg` of the record (None: the variant compiled without controller samples; a
+    sampled controller given None stops at once with status NOT_SAMPLED).
     """
     nx = x.size
     _integrate(x, d, P, t0, t_end, dt_out, rtol, atol, scale, h_max, probe_dt, max_steps, out_x, out_d, info,
-               x_fail, steady, steady_out, np.empty((17, nx)), np.empty((4, N_AUX)), np.empty((5, 3)), np.zeros(10))
+               x_fail, steady, steady_out, np.empty((17, nx)), np.empty((4, N_AUX)), np.empty((5, 3)), np.zeros(10),
+               sampler)
+
+
+def sampler_arg(records):
+    """The ``sampler`` argument of :func:`integrate` for a record (or a 2-d array of records, for a batch):
+    1.0 when a controller is sampled (``control.sample_period`` > 0, or the self-tuning regulator), else None,
+    which selects the variant compiled without the controller samples."""
+    P = np.atleast_2d(records)
+    sampled = (P[:, P_TS] > 0.0) & (P[:, P_CTRL] != CTRL_PASSIVE)
+    return 1.0 if bool(sampled.any()) else None
 
 
 @kernel
 def _integrate(x, d, P, t0, t_end, dt_out, rtol, atol, scale, h_max, probe_dt, max_steps, out_x, out_d, info,
-               x_fail, steady, steady_out, work, auxw, gw, prev):
+               x_fail, steady, steady_out, work, auxw, gw, prev, sampler):
     """:func:`integrate` on work arrays allocated by it (this loop runs without numba's reference counting,
     :mod:`pneuseat._jit`): ``work`` (17, nx) the stages, dense-output coefficients and state scratch, ``auxw``
     (4, N_AUX) signal scratch, ``gw`` (5, 3) guard values, ``prev`` (10,) zeros, the periods' figures."""
@@ -276,6 +288,9 @@ def _integrate(x, d, P, t0, t_end, dt_out, rtol, atol, scale, h_max, probe_dt, m
     for i in range(steady_out.size):
         steady_out[i] = 0.0
     info[I_INVALID] = -1.0
+    if sampler is None and P[P_TS] > 0.0 and int(P[P_CTRL]) != CTRL_PASSIVE:
+        info[I_STATUS] = NOT_SAMPLED
+        return
     g_acc = P[P_GACC]
     n_out = out_x.shape[0]
     eps = 1e-12 * max(1.0, abs(t_end))
@@ -294,7 +309,7 @@ def _integrate(x, d, P, t0, t_end, dt_out, rtol, atol, scale, h_max, probe_dt, m
     elif math.isnan(d[D_MODE]):
         rhs(t, x, d, P, dx, aux)
         d[D_MODE] = choose_mode(aux)
-    next_sample = apply_time_events(t, t_on, t_mass, d[D_NEXT], x, d, P, dx, aux, eps)
+    next_sample = apply_time_events(t, t_on, t_mass, d[D_NEXT], x, d, P, dx, aux, eps, sampler)
     if math.isnan(next_sample):
         next_sample = np.inf
     i_out = 0
@@ -439,7 +454,7 @@ def _integrate(x, d, P, t0, t_end, dt_out, rtol, atol, scale, h_max, probe_dt, m
                     if _period_end(t, x, steady, prev, steady_out):
                         steady_out[R_CONVERGED] = 1.0
                         break
-                next_sample = apply_time_events(t, t_on, t_mass, next_sample, x, d, P, dx, aux_tmp, eps)
+                next_sample = apply_time_events(t, t_on, t_mass, next_sample, x, d, P, dx, aux_tmp, eps, sampler)
                 need_f = True
                 h = max(h_next, h_try) if h < h_try else h_next
                 h = min(h, h_max)

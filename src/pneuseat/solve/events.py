@@ -231,9 +231,11 @@ def sample_controller(t, x, d, P, dx, aux):
 
 
 @kernel
-def apply_time_events(t, t_on, t_mass, next_sample, x, d, P, dx, aux, eps):
+def apply_time_events(t, t_on, t_mass, next_sample, x, d, P, dx, aux, eps, sampler):
     """Apply the time events due at t; return the next controller sample time (NaN: sample at once; inf: the
-    controller is not sampled)."""
+    controller is not sampled). ``sampler`` None compiles a variant without the controller samples (see
+    :func:`pneuseat.solve.dopri.sampler_arg`): numba prunes that branch, so a run with a continuous controller
+    never compiles the sensors, the noise and the self-tuning regulator."""
     sampled = P[P_TS] > 0.0 and int(P[P_CTRL]) != CTRL_PASSIVE
     if d[D_ON] == 0.0 and t >= t_on - eps:
         d[D_ON] = 1.0
@@ -243,7 +245,7 @@ def apply_time_events(t, t_on, t_mass, next_sample, x, d, P, dx, aux, eps):
             next_sample = t
     if t >= t_mass - eps:
         d[D_MASS] = P[P_MASS2]
-    if sampled and (math.isnan(next_sample) or t >= next_sample - eps):
+    if sampler is not None and sampled and (math.isnan(next_sample) or t >= next_sample - eps):
         if math.isnan(next_sample):
             next_sample = t
         sample_controller(t, x, d, P, dx, aux)

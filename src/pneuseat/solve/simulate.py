@@ -11,7 +11,8 @@ from ..excitation import Sine, as_excitation
 from ..layout import D_MODE, N_AUX, N_D_OUT, N_X, X_P, X_T, X_V, X_Y
 from ..params import ParameterSet, load_params
 from ..result import Result
-from .dopri import I_INVALID, I_NOUT, I_STATUS, I_TFAIL, MAX_STEPS, N_INFO, N_STEADY, N_STEADY_OUT, integrate
+from .dopri import I_INVALID, I_NOUT, I_STATUS, I_TFAIL, MAX_STEPS, N_INFO, N_STEADY, N_STEADY_OUT, integrate, \
+    sampler_arg
 from .options import SolverOptions
 from .output import scan_samples
 from .record import build_record, initial_state, state_scale
@@ -89,7 +90,8 @@ def simulate(params="paper", controller: str = "pid", excitation=None, duration:
     info = np.zeros(N_INFO)
     x_fail = np.zeros(N_X)
     integrate(x0, d0, rec, 0.0, float(duration), dt_out, opts.rtol, opts.atol, state_scale(params, eq, controller),
-              opts.h_max, opts.probe_dt, opts.max_steps, out_x, out_d, info, x_fail, np.zeros(N_STEADY), np.zeros(N_STEADY_OUT))
+              opts.h_max, opts.probe_dt, opts.max_steps, out_x, out_d, info, x_fail, np.zeros(N_STEADY), np.zeros(N_STEADY_OUT),
+              sampler_arg(rec))
     if info[I_STATUS] != 0:
         why = "the step budget (SolverOptions.max_steps) ran out" if info[I_STATUS] == MAX_STEPS else \
             "the step size collapsed"

@@ -17,7 +17,7 @@ from ..excitation import Sine, as_excitation
 from ..layout import D_MODE, N_AUX, N_D_OUT, N_X, X_MIN, X_MOUT, X_P, X_T, X_V, X_Y
 from ..result import Result
 from .dopri import (MAX_STEPS, I_HITS, I_INVALID, I_NACC, I_NEVENT, I_NOUT, I_NPROBE, I_NREJ, I_NRHS, I_SEP, I_STATUS, I_TFAIL,
-                    N_INFO, N_STEADY, N_STEADY_OUT, integrate)
+                    N_INFO, N_STEADY, N_STEADY_OUT, integrate, sampler_arg)
 from .options import SolverOptions
 from .output import count_flags, sample_signals
 from .record import build_record, initial_state, state_scale
@@ -124,12 +124,13 @@ def simulate_streamed(params, controller: str = "pid", excitation=None, duration
     info = np.zeros(N_INFO)
     x_fail = np.zeros(N_X)
     steady, steady_out = np.zeros(N_STEADY), np.zeros(N_STEADY_OUT)
+    sampler = sampler_arg(rec)
     while i0 < n_total:
         i1 = min(n_total, i0 + per_chunk)
         t0, t1 = i0 * dt_out, i1 * dt_out
         n = i1 - i0 + 1
         integrate(x, d, rec, t0, t1, dt_out, opts.rtol, opts.atol, scale, opts.h_max, opts.probe_dt, opts.max_steps,
-                  out_x[:n], out_d[:n], info, x_fail, steady, steady_out)
+                  out_x[:n], out_d[:n], info, x_fail, steady, steady_out, sampler)
         if info[I_STATUS] != 0:
             why = "the step budget (SolverOptions.max_steps) ran out" if info[I_STATUS] == MAX_STEPS else \
                 "the step size collapsed"
