@@ -145,6 +145,16 @@ def kink_gain_weight(ratio: float, rule: str = "zero-net-flow") -> float:
     return float((n - 1.0) / (ratio - 1.0))
 
 
+def _freeze_selftuning(controller: str, d: np.ndarray, rec: np.ndarray) -> None:
+    """The self-tuning regulator as the linearisation sees it: frozen at the nominal model (the gains of its
+    first sample, into ``d``) and continuous, reading the live signals (``rec``'s sample period set to 0)."""
+    if controller == "selftuning":
+        from .control.selftuning import selftuning_init
+
+        selftuning_init(d, rec)
+        rec[P_TS] = 0.0
+
+
 class _Setup:
     """The record at the equilibrium and the two kernel calls the linearisation differentiates.
 
@@ -172,11 +182,7 @@ class _Setup:
         self.rec, self.x0, self.d0, self.u0 = rec, x0, d0, params.valve.u_closed
         self.plant = plant
         self.ctrl = controller_states(params, controller)
-        if controller == "selftuning":  # frozen at the nominal model: the gains of its first sample
-            from .control.selftuning import selftuning_init
-
-            selftuning_init(d0, rec)
-            rec[P_TS] = 0.0  # and continuous, reading the live signals
+        _freeze_selftuning(controller, d0, rec)
         self.idx = plant + self.ctrl
         self.scale = np.concatenate([state_scale(params, eq, controller), np.ones(N_X)])
         self.scale[self.scale == 0.0] = 1.0  # (step sizes of the Jacobian only)
@@ -227,11 +233,7 @@ class _Setup:
             raise ValueError("the parameters change the equilibrium: the plant cannot be reused")
         rec[P_EXC_KIND] = EXC_CONST
         d = self.d0.copy()
-        if self.controller == "selftuning":
-            from .control.selftuning import selftuning_init
-
-            selftuning_init(d, rec)
-            rec[P_TS] = 0.0
+        _freeze_selftuning(self.controller, d, rec)
         return rec, d
 
 
@@ -352,7 +354,9 @@ class OpenLoop:
     output minus the command deviation the controller makes of the measurements (V): the loop closes with
     du = -L du, so 1 + L(s) = 0 at the closed-loop poles and the closed loop's state matrix is A - B C
     (:meth:`closed_loop`, equal to :func:`linearize`'s A). States: the plant's, then the controller's.
-    Scaling every gain of the controller (the PID's kp, ki, kd; the PDD2's k1, k2, k_level) by k scales L by k.
+    Scaling every gain of the controller (the PID's kp, ki, kd; the PDD2's k1, k2, k_level; skyhook's
+    pressure_gain: :func:`pneuseat.stability.scale_gains`) by k scales L by k; LQR and self-tuning have no such
+    gains (a factor on L is then a valve k times stronger than their design assumed).
     A passive seat has no loop: L = 0 (``has_loop`` False).
     """
 
