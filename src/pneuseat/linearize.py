@@ -184,7 +184,7 @@ class LinearModel:
         return X @ self.C.reshape(-1) + self.D.item()
 
     def transmissibility(self, freqs_hz) -> np.ndarray:
-        """|operator / floor acceleration|."""
+        """``|operator / floor acceleration|``."""
         return np.abs(self.frequency_response(freqs_hz))
 
     def to_scipy(self):

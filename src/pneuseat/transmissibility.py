@@ -26,7 +26,7 @@ class Transmissibility:
     first-harmonic operator acceleration amplitude over floor acceleration amplitude. ``rms_curves`` the r.m.s.
     ratio; ``periodic`` whether the dwell reached periodic steady state; ``end_stop_hits``/``separations`` per
     point; ``simulated_s`` and ``rhs_evaluations`` what each dwell cost; ``linear_curves`` the linearised model's
-    |H| (method "linear" or "both")."""
+    ``|H|`` (method "linear" or "both")."""
 
     freqs_hz: np.ndarray
     accel_amp: float | None
