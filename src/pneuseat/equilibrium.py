@@ -37,6 +37,7 @@ class Equilibrium:
 
     @property
     def gauge(self) -> float:
+        """Chamber gauge pressure at the ride height, Pa: ``p`` less the atmosphere."""
         return self.p - self._p_atm
 
     @property
@@ -48,6 +49,7 @@ class Equilibrium:
 
     @property
     def f_pressure_held(self) -> float:
+        """Natural frequency of the linear seat with the pressure held constant, Hz: sqrt(k_pressure_held/m)/(2 pi)."""
         return math.sqrt(max(self.k_pressure_held, 0.0) / self.mass) / (2 * math.pi)
 
     _p_atm: float = 1.01325e5

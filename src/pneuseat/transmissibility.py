@@ -46,18 +46,22 @@ class Transmissibility:
 
     @property
     def controllers(self) -> list[str]:
+        """The controllers of the curves, in order."""
         return list(self.curves)
 
     @property
     def resonance_hz(self) -> dict[str, float]:
+        """Controller -> frequency of the curve's maximum, Hz (refined by a parabola through three points)."""
         return {c: resonance(self.freqs_hz, a)[0] for c, a in self.curves.items()}
 
     @property
     def peak(self) -> dict[str, float]:
+        """Controller -> the curve's maximum (refined as ``resonance_hz``)."""
         return {c: resonance(self.freqs_hz, a)[1] for c, a in self.curves.items()}
 
     @property
     def isolation_above_hz(self) -> dict[str, float | None]:
+        """Controller -> frequency above which the curve stays below 1, Hz; None when it ends at or above 1."""
         return {c: isolation_above(self.freqs_hz, a) for c, a in self.curves.items()}
 
     def peak_reduction(self, active: str = "pid", passive: str = "passive") -> float:

@@ -22,9 +22,11 @@ class Rest:
     """No floor motion: the seat should stay at its static equilibrium."""
 
     def describe(self) -> str:
+        """A one-line description of the floor, for reports and summaries."""
         return "floor at rest"
 
     def record(self, duration: float, params) -> tuple[dict, np.ndarray]:
+        """The kernel's description of the floor over ``duration`` s: its code, constants and table (or none)."""
         return {"kind": EXC_NONE, "Z": 0.0, "w": 0.0, "ramp": 0.0}, np.zeros(0)
 
 
@@ -55,18 +57,22 @@ class Sine:
 
     @property
     def omega(self) -> float:
+        """Angular frequency 2 pi f, rad/s."""
         return 2.0 * math.pi * self.freq_hz
 
     def displacement_amplitude(self, params=None) -> float:
+        """Floor displacement amplitude Z, m: ``disp_amp``, or the acceleration amplitude over omega^2."""
         if self.disp_amp is not None:
             return float(self.disp_amp)
         a = self.accel_amp if self.accel_amp is not None else params.excitation.accel_amp
         return float(a) / self.omega**2
 
     def acceleration_amplitude(self, params=None) -> float:
+        """Floor acceleration amplitude Z omega^2, m/s^2."""
         return self.displacement_amplitude(params) * self.omega**2
 
     def describe(self) -> str:
+        """A one-line description of the floor, for reports and summaries."""
         amp = (
             f"{self.disp_amp * 1e3:g} mm"
             if self.disp_amp is not None
@@ -77,6 +83,7 @@ class Sine:
         return f"sine {self.freq_hz:g} Hz, {amp}"
 
     def record(self, duration: float, params) -> tuple[dict, np.ndarray]:
+        """The kernel's description of the floor over ``duration`` s: its code, constants and table (or none)."""
         ramp = self.ramp_time if self.ramp_time is not None else params.excitation.ramp_time
         return {
             "kind": EXC_SINE,
@@ -132,12 +139,15 @@ class Tabulated:
 
     @property
     def dt(self) -> float:
+        """Sampling interval of the table, s."""
         return float(self.t[1] - self.t[0])
 
     def describe(self) -> str:
+        """A one-line description of the floor, for reports and summaries."""
         return f"{self.name}: {self.t.size} samples at {1 / self.dt:g} Hz"
 
     def record(self, duration: float, params) -> tuple[dict, np.ndarray]:
+        """The kernel's description of the floor over ``duration`` s: its code, constants and table (or none)."""
         if self.interpolation == "cubic":
             return self._cubic_record()
         a = self.acc
@@ -207,9 +217,11 @@ class FloorFunction:
             raise InputError(f"FloorFunction: dt = {self.dt!r} must be in (0, 0.05] s")
 
     def describe(self) -> str:
+        """A one-line description of the floor, for reports and summaries."""
         return f"{self.name} sampled at {1 / self.dt:g} Hz"
 
     def record(self, duration: float, params) -> tuple[dict, np.ndarray]:
+        """The kernel's description of the floor over ``duration`` s: its code, constants and table (or none)."""
         n = int(math.ceil(duration / self.dt)) + 2
         t = self.dt * np.arange(n)
         try:

@@ -57,15 +57,18 @@ class ParameterSet:
         return [f"{sec}.{key}" for sec, model in self.tree for key in type(model).model_fields]
 
     def get(self, dotted: str) -> Any:
+        """The value of the parameter ``dotted`` (``"seat.mass"``), in SI units."""
         sec, key = _split(dotted, self.names())
         return getattr(getattr(self.tree, sec), key)
 
     def unit(self, dotted: str) -> str:
+        """The SI unit of the parameter ``dotted``."""
         sec, key = _split(dotted, self.names())
         fld = type(getattr(self.tree, sec)).model_fields[key]
         return unit_of(fld)
 
     def description(self, dotted: str) -> str:
+        """What the parameter ``dotted`` is (the schema's description)."""
         sec, key = _split(dotted, self.names())
         return type(getattr(self.tree, sec)).model_fields[key].description or ""
 

@@ -113,6 +113,7 @@ class StreamedRun:
     duration: float
 
     def summary(self) -> dict:
+        """The metrics with the flags, the air used (kg, kg/s) and the solver's counters, as one dict."""
         d = dict(self.metrics)
         d.update(
             {

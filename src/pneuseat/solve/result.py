@@ -168,10 +168,12 @@ class Result:
 
     @property
     def end_stop_hits(self) -> int:
+        """Number of new end-stop contacts during the run."""
         return int(self.info[I_HITS])
 
     @property
     def separation_events(self) -> int:
+        """Number of times the operator's downward acceleration crossed g (d2q/dt2 < -g)."""
         return int(self.info[I_SEP])
 
     @property

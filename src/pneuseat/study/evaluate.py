@@ -67,9 +67,11 @@ class Evaluation:
     weighted: dict = field(default_factory=dict)
 
     def to_json(self) -> dict:
+        """The rows as the issue's JSON form: ``{"results": rows}``."""
         return {"results": self.rows}
 
     def to_dataframe(self):
+        """One row per input x controller, the floor's and the seat's metrics as ``floor_*`` and ``seat_*`` columns."""
         import pandas as pd
 
         flat = []

@@ -95,6 +95,7 @@ class SweepSpec:
     source: str = field(default="<dict>", compare=False)
 
     def to_dict(self) -> dict:
+        """The study as a plain dict (the content of a study file), without its source."""
         d = asdict(self)
         d.pop("source")
         return d
