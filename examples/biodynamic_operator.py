@@ -1,4 +1,7 @@
-"""The operator as a rigid mass, on a cushion, and as a biodynamic body on the cushion (Fairley and Griffin 1989).
+"""Operator models: rigid mass, cushion, biodynamic body
+=====================================================
+
+The operator as a rigid mass, on a cushion, and as a biodynamic body on the cushion (Fairley and Griffin 1989).
 
     python examples/biodynamic_operator.py
 

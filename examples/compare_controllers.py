@@ -1,4 +1,7 @@
-"""Controllers side by side on a random floor: comfort (SEAT value) against air cost (issue #6).
+"""Controllers compared: comfort against air
+=========================================
+
+Controllers side by side on a random floor: comfort (SEAT value) against air cost (issue #6).
 
     python examples/compare_controllers.py
 

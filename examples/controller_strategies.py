@@ -1,4 +1,7 @@
-"""The six controller strategies side by side: transmissibility 0.5-10 Hz at 1 m/s^2 (docs/controllers.md).
+"""Six controller strategies: transmissibility
+===========================================
+
+The six controller strategies side by side: transmissibility 0.5-10 Hz at 1 m/s^2 (docs/controllers.md).
 
     python examples/controller_strategies.py
 

@@ -1,4 +1,7 @@
-"""A small design study: dead volume x operator mass on the EM3 input class, passive against PID.
+"""A design sweep: dead volume x operator mass
+===========================================
+
+A small design study: dead volume x operator mass on the EM3 input class, passive against PID.
 
 Runs the sweep on two local worker processes into a temporary folder, prints the table and the report's
 sensitivities, and (with show_plot) opens the heat map of the SEAT value.

@@ -1,4 +1,7 @@
-"""Fit the model to a seat's rig records: the dead volume and the viscous coefficient of eq 5, with 95 % intervals,
+"""Fitting the model to rig records
+================================
+
+Fit the model to a seat's rig records: the dead volume and the viscous coefficient of eq 5, with 95 % intervals,
 their correlation, and a validation on a held-out record.
 
 No rig ships with pneuseat, so the "rig" here is the model itself with known values (dead volume 0.55 L, viscous

@@ -1,4 +1,7 @@
-"""The user's seat: the shipped set "air-spring-seat" (air spring, reservoir, damper, ISO 6358 valve, hose, tank)
+"""The user's seat: hardware components
+====================================
+
+The user's seat: the shipped set "air-spring-seat" (air spring, reservoir, damper, ISO 6358 valve, hose, tank)
 beside the paper's seat, and one component tried on the paper's seat with ParameterSet.replace (as --set does).
 
 python examples/hardware_seat.py

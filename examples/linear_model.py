@@ -1,4 +1,7 @@
-"""The seat linearised about its equilibrium: poles, and the system for scipy.signal (or python-control).
+"""The linearised seat: poles and state space
+==========================================
+
+The seat linearised about its equilibrium: poles, and the system for scipy.signal (or python-control).
 
 python examples/linear_model.py
 """

@@ -1,4 +1,7 @@
-"""A measured seat test judged by ISO 10326-1: three runs of floor and seat acceleration, their SEAT value, the
+"""A measured seat test judged by ISO 10326-1
+==========================================
+
+A measured seat test judged by ISO 10326-1: three runs of floor and seat acceleration, their SEAT value, the
 agreement of the runs and the correction to the intended input class (EM3).
 
 The "measurement" is synthetic: an EM3 floor and a seat modelled as a base-excited oscillator (1.2 Hz, 30 % of

@@ -1,4 +1,7 @@
-"""The paper's whole study (Figs 4-7, the claims table, report.md/report.html) from Python.
+"""The paper's whole study
+=======================
+
+The paper's whole study (Figs 4-7, the claims table, report.md/report.html) from Python.
 
 python examples/paper_study.py            # writes ./pneuseat-study/
 """

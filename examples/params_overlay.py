@@ -1,4 +1,7 @@
-"""A parameter overlay: a TOML file that changes only what it names (here a heavier operator) on top of "paper".
+"""A parameter overlay
+===================
+
+A parameter overlay: a TOML file that changes only what it names (here a heavier operator) on top of "paper".
 
 python examples/params_overlay.py
 """

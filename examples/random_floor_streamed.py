@@ -1,4 +1,7 @@
-"""A long run on a random floor, kept as running metrics only (memory stays that of one chunk).
+"""A long run on a random floor, streamed
+======================================
+
+A long run on a random floor, kept as running metrics only (memory stays that of one chunk).
 
 python examples/random_floor_streamed.py
 """

@@ -1,4 +1,7 @@
-"""The seat test bench: ISO 7096 input classes through the passive and the PID seat, judged by ISO 2631-1.
+"""The seat test bench: ISO 7096 inputs, ISO 2631-1
+================================================
+
+The seat test bench: ISO 7096 input classes through the passive and the PID seat, judged by ISO 2631-1.
 
 python examples/seat_test_bench.py
 """

@@ -1,4 +1,7 @@
-"""The self-tuning regulator after the operator's mass steps from 100 to 130 kg (docs/controllers.md).
+"""The self-tuning regulator after a mass step
+===========================================
+
+The self-tuning regulator after the operator's mass steps from 100 to 130 kg (docs/controllers.md).
 
     python examples/selftuning_mass_step.py
 

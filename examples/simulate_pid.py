@@ -1,4 +1,7 @@
-"""The paper's Figs 4-6 experiment: a 2 Hz sine floor, the pressure PID switched on after 5 s, 20 s in all.
+"""Figs 4-6: the PID switched on during a sine
+===========================================
+
+The paper's Figs 4-6 experiment: a 2 Hz sine floor, the pressure PID switched on after 5 s, 20 s in all.
 
 python examples/simulate_pid.py
 """

@@ -1,4 +1,7 @@
-"""Stability of every controller on the linearised seat: poles, gain and phase margins, and the stable region
+"""Stability: poles, margins and the stable region
+===============================================
+
+Stability of every controller on the linearised seat: poles, gain and phase margins, and the stable region
 over two gains (for LQR and self-tuning: two design parameters) with the paper set's operating point marked.
 
     python examples/stability_map.py

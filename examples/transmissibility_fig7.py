@@ -1,4 +1,7 @@
-"""Fig 7: transmissibility of acceleration, passive against PID, nonlinear sine dwells beside the linear model.
+"""Fig 7: transmissibility, passive against PID
+============================================
+
+Fig 7: transmissibility of acceleration, passive against PID, nonlinear sine dwells beside the linear model.
 
 python examples/transmissibility_fig7.py
 """

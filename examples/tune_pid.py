@@ -1,4 +1,7 @@
-"""Tune the pressure PID's gains (pid.kp, pid.ki) against an ISO 7096 EM5 floor, then load the tuned overlay.
+"""Tuning the PID's gains
+======================
+
+Tune the pressure PID's gains (pid.kp, pid.ki) against an ISO 7096 EM5 floor, then load the tuned overlay.
 
 A tiny run (20 s of input, one training seed, 8 evaluations) to show the API in a few seconds; a real tuning uses
 the defaults (60 s, seeds 1 and 2, 200 evaluations: about two minutes), see docs/tuning.md.
