@@ -56,11 +56,15 @@ def main(show_plot=True):
         paths = result.write(folder / "fit-out")
         fitted = ps.load_params(folder / "fit-out" / "fit.toml")
         print(f"wrote {len(paths)} files; fit.toml loads: dead volume {fitted.cylinder.dead_volume:.4g} m^3")
-        if show_plot:
-            import webbrowser
+        if show_plot:  # the figures of report.html: measured against simulated, the residuals' spectra
+            import matplotlib.image as mpimg
+            import matplotlib.pyplot as plt
 
-            webbrowser.open((folder / "fit-out" / "report.html").as_uri())
-            input("report.html is open in the browser; press Enter to finish (the folder is then removed)")
+            for png in sorted(p for p in paths if p.suffix == ".png"):
+                plt.figure(figsize=(10, 6))
+                plt.imshow(mpimg.imread(png))
+                plt.axis("off")
+            plt.show()
     return result
 
 

@@ -56,7 +56,8 @@ def main(show_plot=True, out_dir=None):
             fig.savefig(f"{out_dir}/hardware_seat.png", dpi=120)
         if show_plot:
             plt.show()
-        plt.close(fig)
+        else:
+            plt.close(fig)
     return curves
 
 

@@ -3,7 +3,7 @@
 
 The paper's whole study (Figs 4-7, the claims table, report.md/report.html) from Python.
 
-python examples/paper_study.py            # writes ./pneuseat-study/
+python examples/paper_study.py            # into a temporary folder; main(out_dir="pneuseat-study") keeps it
 """
 
 import tempfile
@@ -22,8 +22,17 @@ def main(show_plot=True, out_dir=None, points=40):
             + (f"\n      note: {c.note}" if not c.holds else "")
         )
     print(f"report: {result.files[0].parent / 'report.html'}")
+    if show_plot:  # the study's figures as it wrote them
+        import matplotlib.image as mpimg
+        import matplotlib.pyplot as plt
+
+        for png in sorted(p for p in result.files if p.suffix == ".png"):
+            plt.figure(figsize=(10, 6))
+            plt.imshow(mpimg.imread(png))
+            plt.axis("off")
+        plt.show()
     return result
 
 
 if __name__ == "__main__":
-    main(out_dir="pneuseat-study")
+    main()

@@ -21,7 +21,8 @@ def main(show_plot=True, duration=180.0):
     if show_plot:
         import tempfile
 
-        print("plots:", [str(p) for p in ev.plot(tempfile.mkdtemp(prefix="pneuseat-bench-"))])
+        with tempfile.TemporaryDirectory() as tmp:  # the PNG files are written too, then removed
+            ev.plot(tmp, show=True)
     return ev.rows
 
 
