@@ -71,7 +71,7 @@ class Evaluation:
         return {"results": self.rows}
 
     def to_dataframe(self):
-        """One row per input x controller, the floor's and the seat's metrics as ``floor_*`` and ``seat_*`` columns."""
+        """One row per input x controller: the seat's metrics, the floor's as ``floor_*`` columns, the comfort."""
         import pandas as pd
 
         flat = []
