@@ -428,29 +428,47 @@ def load_params(source: str | Path = "paper", overrides: Mapping[str, Any] | Non
             text = path.read_text(encoding="utf-8")
         except UnicodeDecodeError:
             raise ParameterError(f"{path}: not a text file (a parameter file is UTF-8 TOML)") from None
-        data = _read_toml(text, str(path))
-        check_unit_comments(text, str(path))
-        base_name = data.pop("base", "paper")
-        if not isinstance(base_name, str) or Path(base_name).resolve() == path.resolve():
-            raise ParameterError(f"{path}: base = {base_name!r} must name another parameter set")
-        try:
-            base = load_params(base_name)
-        except ParameterError as err:
-            raise ParameterError(f"{path}: base = {base_name!r}: {err}") from None
-        merged = _deep_merge(base.tree.model_dump(), data, str(path))
-        tree = _validate(merged, str(path))
-        prov = dict(base.provenance)
-        file_prov = _provenance_from_comments(text)
-        for sec, vals in data.items():
-            if isinstance(vals, dict):
-                for key in vals:
-                    dotted = f"{sec}.{key}"
-                    if base.get(dotted) != getattr(getattr(tree, sec), key) or dotted in file_prov:
-                        prov[dotted] = file_prov.get(dotted) or f"user file {path.name}"
-        ps = ParameterSet(path.stem, tree, prov, base.base)
+        ps = params_from_text(text, str(path), path.name, self_path=path)
     if overrides:
         ps = ps.replace(overrides)
     return ps
+
+
+def params_from_text(
+    text: str, where: str, file_name: str, *, self_path: Path | None = None, shipped_base_only: bool = False
+) -> ParameterSet:
+    """The parameter set a TOML file's ``text`` holds, over its ``base`` (the file part of :func:`load_params`).
+
+    ``where`` starts every message (the path as the user gave it), ``file_name`` names the file in the provenance
+    (``user file NAME``) and, by its stem, the set. ``self_path``: the file's own path (a base naming it is
+    refused). ``shipped_base_only``: the base must be a shipped set (text that did not come from a file the user
+    named, e.g. an upload to ``pneuseat app``: its base must not read another file).
+    """
+    data = _read_toml(text, where)
+    check_unit_comments(text, where)
+    base_name = data.pop("base", "paper")
+    if not isinstance(base_name, str) or (self_path is not None and Path(base_name).resolve() == self_path.resolve()):
+        raise ParameterError(f"{where}: base = {base_name!r} must name another parameter set")
+    if shipped_base_only and base_name not in shipped_sets():
+        raise ParameterError(
+            f"{where}: base = {base_name!r} must name a shipped parameter set ({', '.join(shipped_sets())}): "
+            "an uploaded file cannot name another file"
+        )
+    try:
+        base = load_params(base_name)
+    except ParameterError as err:
+        raise ParameterError(f"{where}: base = {base_name!r}: {err}") from None
+    merged = _deep_merge(base.tree.model_dump(), data, where)
+    tree = _validate(merged, where)
+    prov = dict(base.provenance)
+    file_prov = _provenance_from_comments(text)
+    for sec, vals in data.items():
+        if isinstance(vals, dict):
+            for key in vals:
+                dotted = f"{sec}.{key}"
+                if base.get(dotted) != getattr(getattr(tree, sec), key) or dotted in file_prov:
+                    prov[dotted] = file_prov.get(dotted) or f"user file {file_name}"
+    return ParameterSet(Path(file_name).stem, tree, prov, base.base)
 
 
 def overlay_toml(base: ParameterSet, values: Mapping[str, Any], header: list[str], source: str) -> str:
