@@ -10,9 +10,9 @@ docs/errors.md lists the bad inputs and their messages (tests/integration/test_e
 
 One module per group of commands: :mod:`.run` (simulate, transmissibility, study), :mod:`.bench` (evaluate,
 compare, damping), :mod:`.design` (tune, stability), :mod:`.fit` (fit), :mod:`.sweep` (sweep, sweep-report),
-:mod:`.params` (params show / export); :mod:`.common` holds what they share (the option checks on
-:mod:`pneuseat.validate`, the output staging, JSON output through :mod:`pneuseat.jsonio`, the consoles, the
-progress bar and :func:`~.common.guarded`).
+:mod:`.params` (params show / export), :mod:`.app` (the design page); :mod:`.common` holds what they share
+(the option checks on :mod:`pneuseat.validate`, the output staging, JSON output through :mod:`pneuseat.jsonio`,
+the consoles, the progress bar and :func:`~.common.guarded`).
 This module makes the ``app``, registers the commands and is the entry point (:func:`main`).
 """
 
@@ -25,6 +25,7 @@ import typer
 
 import pneuseat as ps
 
+from . import app as appcmd
 from . import bench, design, params, run, sweep
 from . import fit as fitting
 from .common import EXIT_FAILURE, quiet_stdout
@@ -66,6 +67,7 @@ app.command("fit")(fitting.fit)
 app.command("stability")(design.stability)
 app.command("sweep")(sweep.sweep)
 app.command("sweep-report")(sweep.sweep_report)
+app.command("app")(appcmd.serve)
 params_app.command("show")(params.show)
 params_app.command("export")(params.export)
 
