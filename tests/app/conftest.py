@@ -1,0 +1,99 @@
+"""The design page's server for the tests: in-process on a free port (server-side tests), or ``python -m pneuseat app
+--no-browser --port 0`` in a subprocess (browser tests), and headless Chromium through Playwright."""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import threading
+import urllib.error
+import urllib.request
+from pathlib import Path
+
+import pytest
+
+from pneuseat.app.server import App, make_server
+
+SRC = Path(__file__).resolve().parents[2] / "src"
+
+
+@pytest.fixture(scope="module")
+def live():
+    """An in-process server on a free port of 127.0.0.1: yields (base URL, App)."""
+    app = App()
+    server = make_server(app, "127.0.0.1", 0)
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    yield f"http://127.0.0.1:{server.server_address[1]}", app
+    server.shutdown()
+    server.server_close()
+
+
+def call(url: str, body=None, raw: bytes | None = None, headers: dict | None = None) -> tuple[int, dict | bytes]:
+    """GET (body None) or POST JSON; returns (status, decoded JSON or raw bytes)."""
+    data = raw if raw is not None else (None if body is None else json.dumps(body).encode())
+    hdrs = {"Content-Type": "application/json"} if data is not None else {}
+    hdrs.update(headers or {})
+    req = urllib.request.Request(url, data=data, headers=hdrs, method="POST" if data is not None else "GET")
+    try:
+        with urllib.request.urlopen(req, timeout=60) as resp:
+            status, payload = resp.status, resp.read()
+    except urllib.error.HTTPError as err:
+        status, payload = err.code, err.read()
+    try:
+        return status, json.loads(payload)
+    except ValueError:
+        return status, payload
+
+
+def cli_env() -> dict:
+    env = dict(os.environ)
+    env["PYTHONPATH"] = str(SRC) + os.pathsep + env.get("PYTHONPATH", "")
+    env.pop("PNEUSEAT_DEBUG", None)
+    return env
+
+
+@pytest.fixture(scope="module")
+def app_url():
+    """``python -m pneuseat app --no-browser --port 0`` in a subprocess: yields the URL it prints."""
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "pneuseat", "app", "--no-browser", "--port", "0"],
+        stderr=subprocess.PIPE,
+        stdout=subprocess.DEVNULL,
+        text=True,
+        env=cli_env(),
+    )
+    assert proc.stderr is not None
+    line = proc.stderr.readline()
+    m = re.search(r"(http://\S+/)", line)
+    if not m:
+        proc.kill()
+        pytest.fail(f"pneuseat app printed no URL: {line!r}")
+    yield m.group(1)
+    proc.terminate()
+    proc.wait(timeout=10)
+
+
+@pytest.fixture(scope="module")
+def browser():
+    """Headless Chromium (the system's); skipped when it or Playwright is missing, unless CI=true."""
+    required = os.environ.get("CI") == "true"
+    try:
+        from playwright.sync_api import sync_playwright
+    except ImportError:
+        if required:
+            pytest.fail("CI=true: playwright is not installed (pip install playwright)")
+        pytest.skip("playwright is not installed (pip install playwright)")
+    exe = shutil.which("chromium") or shutil.which("chromium-browser")
+    if exe is None:
+        if required:
+            pytest.fail("CI=true: no chromium on PATH for the browser tests")
+        pytest.skip("no chromium on PATH (apt-get install chromium)")
+    with sync_playwright() as pw:
+        b = pw.chromium.launch(executable_path=exe, headless=True)
+        yield b
+        b.close()
