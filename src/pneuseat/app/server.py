@@ -16,6 +16,7 @@ the browser asking first, which this server never allows).
 from __future__ import annotations
 
 import json
+import threading
 from collections.abc import Mapping
 from functools import partial
 from http import HTTPStatus
@@ -69,6 +70,10 @@ class App:
         self.extra_sets = dict(extra_sets or {})
         self.default_set = default_set
         self.latest = Latest()
+        # one computation at a time: the sine dwells already use every core (numba's prange), and numba's fallback
+        # threading layer (workqueue) must not be entered from two threads at once; a newer request waits only
+        # until the older one, cancelled, reaches its next checkpoint
+        self._work = threading.Lock()
 
     def info(self) -> dict[str, Any]:
         return {
@@ -96,9 +101,10 @@ class App:
     def compute(self, body: Any) -> dict[str, Any]:
         request = parse_request(body, self.extra_sets)
         cancelled = self.latest.start(request.client, request.seq)
-        if cancelled():
-            return {"cancelled": True, "seq": request.seq}
-        return compute(request, cancelled)
+        with self._work:
+            if cancelled():
+                return {"cancelled": True, "seq": request.seq}
+            return compute(request, cancelled)
 
     def overlay(self, body: Any) -> dict[str, Any]:
         body = _object(body)
