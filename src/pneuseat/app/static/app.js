@@ -211,7 +211,11 @@ function draw(answer) {
   const time = [];
   const t0 = answer.controllers[names[0]].time;
   time.push({ x: t0.t, y: t0.z_acc, color: "#aaa", label: "floor" });
-  for (const c of names) time.push({ x: answer.controllers[c].time.t, y: answer.controllers[c].time.q_acc, color: color(c), label: c });
+  // the passive seat first and thin: the reference the switched-on controllers are drawn over
+  for (const c of names) {
+    const tr = answer.controllers[c].time;
+    time.push({ x: tr.t, y: tr.q_acc, color: color(c), label: c, cls: c === "passive" && names.length > 1 ? "ref" : "" });
+  }
   plot($("#plot-time"), time, { logx: false, xlabel: "time (s)" });
   $("#amp").textContent = fmt(answer.accel_amp);
   const head = $("#metrics thead"), body = $("#metrics tbody");
