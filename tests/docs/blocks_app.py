@@ -12,10 +12,9 @@ PAGE = "docs/app.md"
 def settings() -> list[str]:
     """The limits, spans, defaults and figures' settings docs/app.md states."""
     from pneuseat.app import controls, limits
+    from pneuseat.app.request import RequestError, parse_request
     from pneuseat.app.server import DEFAULT_HOST, DEFAULT_PORT
     from pneuseat.control import STRATEGIES
-
-    from pneuseat.app.request import RequestError, parse_request
 
     g = "{:g}".format
     assert len(STRATEGIES) == 6, "docs/app.md says six strategies"

@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from errors_rows_app import rows as app_rows
 from errors_rows_fit import rows as fit_rows
 from errors_rows_measured import rows as measured_rows
 
@@ -483,3 +484,4 @@ ROWS: list[Row] = [
 # issue 16: simulate's floor options, evaluate --measured and its seat records, the damping test's reduced mass
 ROWS += measured_rows(Row, plus, SIM, EVAL, DAMP, C)  # noqa: E305
 ROWS += fit_rows(Row, plus, C)
+ROWS += app_rows(Row, plus, C)  # issue 17: pneuseat app's options
