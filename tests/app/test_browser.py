@@ -153,3 +153,16 @@ def test_share_puts_the_values_in_the_url_and_it_reloads_them(page, browser):
     assert other.input_value('input[name="cylinder.dead_volume.value"]') == value
     assert metric(other, "resonance_hz.passive") == pytest.approx(metric(page, "resonance_hz.passive"))
     other.close()
+
+
+def test_the_page_works_under_its_own_content_security_policy(browser, app_url):
+    """Without bypass_csp: the page's own scripts and styles only, nothing refused, the figures drawn."""
+    context = browser.new_context()
+    pg = context.new_page()
+    refused: list[str] = []
+    pg.on("console", lambda msg: refused.append(msg.text) if msg.type == "error" else None)
+    pg.goto(app_url)
+    pg.wait_for_selector('body[data-state="ready"]', timeout=60_000)
+    assert pg.locator("#plot-trans svg path").count() >= 2
+    assert refused == []
+    context.close()

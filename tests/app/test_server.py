@@ -123,3 +123,49 @@ def test_the_server_binds_127_0_0_1_by_default():
 
     assert DEFAULT_HOST == "127.0.0.1"
     assert inspect.signature(serve.__wrapped__).parameters["host"].default.default == "127.0.0.1"
+
+
+def test_the_linearised_curve_on_request_follows_the_floor_at_low_frequency(live):
+    """Far below the resonance the seat moves with the floor: the transmissibility tends to 1."""
+    url, _ = live
+    body = {"controllers": ["passive"], "linear": True, "points": 3, "seat_duration": 10}
+    status, answer = call(url + "/api/compute", body)
+    assert status == 200
+    lin = answer["controllers"]["passive"]["linear"]["alpha"]
+    assert answer["freqs_hz"][0] == limits.F_LOW_HZ
+    assert 0.95 < lin[0] < 1.3
+
+
+def test_ctrl_c_stops_the_server_cleanly():
+    import re
+    import signal
+    import subprocess
+    import sys
+
+    from conftest import cli_env
+
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "pneuseat", "app", "--no-browser", "--port", "0"],
+        stderr=subprocess.PIPE,
+        stdout=subprocess.DEVNULL,
+        text=True,
+        env=cli_env(),
+    )
+    assert proc.stderr is not None
+    line = proc.stderr.readline()
+    assert re.search(r"http://127\.0\.0\.1:\d+/", line), line
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=30)
+    assert proc.returncode == 0, err
+    assert "stopped" in err and "Traceback" not in err
+
+
+def test_a_params_file_given_to_the_command_is_offered_by_name(tmp_path):
+    from pneuseat.params import load_params
+
+    path = tmp_path / "mine.toml"
+    path.write_text("[seat]\nmass = 95.0\n")
+    app = App(default_set=str(path), extra_sets={str(path): load_params(path)})
+    assert str(path) in app.info()["sets"]
+    mass = next(s for s in app.controls({"set": str(path)})["sliders"] if s["name"] == "seat.mass")
+    assert mass["value"] == 95.0

@@ -47,11 +47,11 @@ def serve(
     bound = server.server_address[1]
     shown = f"[{host}]" if ":" in host else host
     url = f"http://{'127.0.0.1' if host in ('0.0.0.0', '::') else shown}:{bound}/"
-    status.print(f"pneuseat app: the design page is at {url} (Ctrl-C stops it)", soft_wrap=True)
-    threading.Thread(target=_warm, args=(app,), daemon=True).start()
-    if not no_browser:
-        webbrowser.open(url)
-    try:
+    try:  # Ctrl-C from here on stops the server cleanly, whenever it comes
+        status.print(f"pneuseat app: the design page is at {url} (Ctrl-C stops it)", soft_wrap=True)
+        threading.Thread(target=_warm, args=(app,), daemon=True).start()
+        if not no_browser:
+            webbrowser.open(url)
         server.serve_forever()
     except KeyboardInterrupt:
         status.print("pneuseat app: stopped")
