@@ -1,4 +1,7 @@
-"""The design page's answer for one slider position, computed without a browser.
+"""The design page's answer, without a browser
+===========================================
+
+The design page's answer for one slider position, computed without a browser.
 
 The page itself runs in the browser: start it with
 
