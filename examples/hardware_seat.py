@@ -1,4 +1,7 @@
-"""The user's seat: the shipped set "air-spring-seat" (air spring, reservoir, damper, ISO 6358 valve, hose, tank)
+"""The user's seat: hardware components
+====================================
+
+The user's seat: the shipped set "air-spring-seat" (air spring, reservoir, damper, ISO 6358 valve, hose, tank)
 beside the paper's seat, and one component tried on the paper's seat with ParameterSet.replace (as --set does).
 
 python examples/hardware_seat.py
@@ -53,7 +56,8 @@ def main(show_plot=True, out_dir=None):
             fig.savefig(f"{out_dir}/hardware_seat.png", dpi=120)
         if show_plot:
             plt.show()
-        plt.close(fig)
+        else:
+            plt.close(fig)
     return curves
 
 

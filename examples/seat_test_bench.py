@@ -1,4 +1,7 @@
-"""The seat test bench: ISO 7096 input classes through the passive and the PID seat, judged by ISO 2631-1.
+"""The seat test bench: ISO 7096 inputs, ISO 2631-1
+================================================
+
+The seat test bench: ISO 7096 input classes through the passive and the PID seat, judged by ISO 2631-1.
 
 python examples/seat_test_bench.py
 """
@@ -18,7 +21,8 @@ def main(show_plot=True, duration=180.0):
     if show_plot:
         import tempfile
 
-        print("plots:", [str(p) for p in ev.plot(tempfile.mkdtemp(prefix="pneuseat-bench-"))])
+        with tempfile.TemporaryDirectory() as tmp:  # the PNG files are written too, then removed
+            ev.plot(tmp, show=True)
     return ev.rows
 
 
