@@ -208,7 +208,19 @@ def terminal() -> list[str]:
         f"[--max-stroke-use {tune['max_stroke_use']:g}]",
         f"[--top {cli_defaults('sweep-report')['top']}]",
         f"and exits with code {EXIT_INPUT}",
+        *app_row(fig4),
     ]
+
+
+def app_row(fig4: dict) -> list[str]:
+    """The design page's row: its command's defaults, and its time response is the Fig 4 run."""
+    from pneuseat.app import limits
+
+    app = cli_defaults("app")
+    same = (limits.SINE_HZ, limits.ON_AT_S, limits.TIME_RESPONSE_S) == (
+        fig4["freq_hz"], fig4["on_at"], fig4["duration"])  # fmt: skip
+    require(same, "the design page's time response is not the Fig 4 run")
+    return [f"[--port {app['port']}] [--host {app['host']}]", "the Fig 4 response"]
 
 
 # ---------------------------------------------------------------------------------- nothing left unchecked ----
