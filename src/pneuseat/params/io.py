@@ -27,7 +27,14 @@ _SECTION = re.compile(r"^\s*\[([A-Za-z_][A-Za-z0-9_.]*)\]\s*$")
 
 
 def shipped_sets() -> list[str]:
-    """Names of the parameter sets shipped with pneuseat."""
+    """Names of the parameter sets shipped with pneuseat.
+
+    Examples
+    --------
+    >>> import pneuseat as ps
+    >>> ps.shipped_sets()  # each loads by name: ps.load_params("air-spring-seat")
+    ['air-spring-seat', 'paper']
+    """
     return sorted(
         p.name[:-5] for p in resources.files(__package__).joinpath("sets").iterdir() if p.name.endswith(".toml")
     )
@@ -57,20 +64,40 @@ class ParameterSet:
         return [f"{sec}.{key}" for sec, model in self.tree for key in type(model).model_fields]
 
     def get(self, dotted: str) -> Any:
+        """The value of the parameter ``dotted`` (``"section.key"``), in the SI unit :meth:`unit` names.
+
+        Examples
+        --------
+        >>> import pneuseat as ps
+        >>> params = ps.load_params("paper")
+        >>> params.get("cylinder.area"), params.unit("cylinder.area")  # the paper's 0.1 m bore: pi (0.05 m)^2
+        (0.007854, 'm^2')
+        """
         sec, key = _split(dotted, self.names())
         return getattr(getattr(self.tree, sec), key)
 
     def unit(self, dotted: str) -> str:
+        """The SI unit of the parameter ``dotted`` as the schema declares it (``"-"``: dimensionless)."""
         sec, key = _split(dotted, self.names())
         fld = type(getattr(self.tree, sec)).model_fields[key]
         return unit_of(fld)
 
     def description(self, dotted: str) -> str:
+        """What the parameter ``dotted`` is, in the schema's words (empty when the schema gives none)."""
         sec, key = _split(dotted, self.names())
         return type(getattr(self.tree, sec)).model_fields[key].description or ""
 
     def replace(self, overrides: Mapping[str, Any] | None = None, source: str = "override", **kw) -> ParameterSet:
-        """A new set with some values changed: ``params.replace({"seat.mass": 80.0})``."""
+        """A new set with some values changed: ``params.replace({"seat.mass": 80.0})``.
+
+        Examples
+        --------
+        >>> import pneuseat as ps
+        >>> paper = ps.load_params("paper")
+        >>> heavy = paper.replace(seat__mass=120.0)  # in a keyword, "__" stands for the dot of "seat.mass"
+        >>> heavy.get("seat.mass"), paper.get("seat.mass"), heavy.provenance["seat.mass"]  # kg; paper unchanged
+        (120.0, 100.0, 'override')
+        """
         changes = dict(overrides or {})
         changes.update({k.replace("__", "."): v for k, v in kw.items()})
         data = self.tree.model_dump()
@@ -352,6 +379,15 @@ def load_params(source: str | Path = "paper", overrides: Mapping[str, Any] | Non
 
     A file overrides any subset of its base set (``base = "<name or path>"`` at the top, ``"paper"`` by default).
     ``overrides`` maps dotted names to values applied last.
+
+    Examples
+    --------
+    >>> import pneuseat as ps
+    >>> params = ps.load_params("paper", {"seat.mass": 80.0})
+    >>> params.seat.mass, params.unit("seat.mass")  # attribute access reads the validated tree
+    (80.0, 'kg')
+    >>> print(params.provenance["cylinder.area"])  # where each value comes from
+    paper sec 2 (printed 7.854*10^3 m^2, a typo): a 0.1 m bore
     """
     name = str(source)
     if name in shipped_sets():
