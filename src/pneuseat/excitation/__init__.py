@@ -22,9 +22,12 @@ class Rest:
     """No floor motion: the seat should stay at its static equilibrium."""
 
     def describe(self) -> str:
+        """A one-line description of the excitation for reports and plots."""
         return "floor at rest"
 
     def record(self, duration: float, params) -> tuple[dict, np.ndarray]:
+        """The flat record (kind, amplitude Z in m, omega in rad/s, ramp in s, ...) and the table the compiled
+        kernel reads for a run of ``duration`` s with the set ``params``."""
         return {"kind": EXC_NONE, "Z": 0.0, "w": 0.0, "ramp": 0.0}, np.zeros(0)
 
 
@@ -34,6 +37,15 @@ class Sine:
 
     Give ``accel_amp`` (m/s^2) or ``disp_amp`` (m), not both; with neither, the parameter set's
     ``excitation.accel_amp`` is used. ``ramp_time`` defaults to the set's ``excitation.ramp_time``.
+
+    Examples
+    --------
+    >>> import pneuseat as ps
+    >>> sine = ps.Sine(freq_hz=2.0, accel_amp=1.0)
+    >>> print(f"{sine.displacement_amplitude() * 1e3:.3f} mm")  # Z = a / (2 pi f)^2 = 1 / (4 pi)^2 m
+    6.333 mm
+    >>> print(f"{ps.Sine(freq_hz=2.0, disp_amp=0.01).acceleration_amplitude():.4f} m/s^2")  # Z (2 pi f)^2 = 0.16 pi^2
+    1.5791 m/s^2
     """
 
     freq_hz: float
@@ -55,18 +67,22 @@ class Sine:
 
     @property
     def omega(self) -> float:
+        """Angular frequency 2 pi f, rad/s."""
         return 2.0 * math.pi * self.freq_hz
 
     def displacement_amplitude(self, params=None) -> float:
+        """Floor displacement amplitude Z, m (from ``accel_amp``: Z = a / omega^2; ``params`` gives the default)."""
         if self.disp_amp is not None:
             return float(self.disp_amp)
         a = self.accel_amp if self.accel_amp is not None else params.excitation.accel_amp
         return float(a) / self.omega**2
 
     def acceleration_amplitude(self, params=None) -> float:
+        """Floor acceleration amplitude Z omega^2, m/s^2 (``params`` gives the set's default amplitude)."""
         return self.displacement_amplitude(params) * self.omega**2
 
     def describe(self) -> str:
+        """A one-line description of the excitation for reports and plots."""
         amp = (
             f"{self.disp_amp * 1e3:g} mm"
             if self.disp_amp is not None
@@ -77,6 +93,8 @@ class Sine:
         return f"sine {self.freq_hz:g} Hz, {amp}"
 
     def record(self, duration: float, params) -> tuple[dict, np.ndarray]:
+        """The flat record (kind, amplitude Z in m, omega in rad/s, ramp in s, ...) and the table the compiled
+        kernel reads for a run of ``duration`` s with the set ``params``."""
         ramp = self.ramp_time if self.ramp_time is not None else params.excitation.ramp_time
         return {
             "kind": EXC_SINE,
@@ -96,6 +114,18 @@ class Tabulated:
     A non-uniform grid is resampled onto a uniform one at its smallest spacing. Velocity and displacement are the
     exact integrals of the interpolated acceleration, starting from rest. Given as ``command=`` to a run of
     controller ``command``, the table holds the valve command in V instead (linear; docs/controllers.md).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pneuseat as ps
+    >>> t = np.arange(0.0, 4.0, 0.005)  # s, 200 samples a second
+    >>> floor = ps.Tabulated(t, 0.5 * np.sin(2 * np.pi * 1.5 * t), name="1.5 Hz")  # m/s^2
+    >>> floor.describe()
+    '1.5 Hz: 800 samples at 200 Hz'
+    >>> res = ps.simulate("paper", "passive", floor, duration=3.0)
+    >>> print(f"{np.abs(res['z_acc']).max():.2f} m/s^2")  # the table's amplitude, linear between samples
+    0.50 m/s^2
     """
 
     t: np.ndarray
@@ -132,12 +162,16 @@ class Tabulated:
 
     @property
     def dt(self) -> float:
+        """Sample spacing of the (uniform) table, s."""
         return float(self.t[1] - self.t[0])
 
     def describe(self) -> str:
+        """A one-line description of the excitation for reports and plots."""
         return f"{self.name}: {self.t.size} samples at {1 / self.dt:g} Hz"
 
     def record(self, duration: float, params) -> tuple[dict, np.ndarray]:
+        """The flat record (kind, amplitude Z in m, omega in rad/s, ramp in s, ...) and the table the compiled
+        kernel reads for a run of ``duration`` s with the set ``params``."""
         if self.interpolation == "cubic":
             return self._cubic_record()
         a = self.acc
@@ -207,9 +241,12 @@ class FloorFunction:
             raise InputError(f"FloorFunction: dt = {self.dt!r} must be in (0, 0.05] s")
 
     def describe(self) -> str:
+        """A one-line description of the excitation for reports and plots."""
         return f"{self.name} sampled at {1 / self.dt:g} Hz"
 
     def record(self, duration: float, params) -> tuple[dict, np.ndarray]:
+        """The flat record (kind, amplitude Z in m, omega in rad/s, ramp in s, ...) and the table the compiled
+        kernel reads for a run of ``duration`` s with the set ``params``."""
         n = int(math.ceil(duration / self.dt)) + 2
         t = self.dt * np.arange(n)
         try:
@@ -232,6 +269,16 @@ def random_floor(
     """A random floor acceleration (m/s^2): random phases on a spectrum between f_min and f_max, reproducible by
     ``seed``, scaled to ``rms`` over the run. The spectrum is flat (band-limited white) unless ``psd(f)`` gives its
     shape. Smoothly ramped in over ``ramp_time``; sampled at ``rate`` (default 8 f_max) and joined by a cubic spline.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pneuseat as ps
+    >>> floor = ps.random_floor(10.0, seed=1, f_min=1.0, f_max=10.0, rms=0.8)
+    >>> floor.dt, floor.interpolation  # s: sampled at 8 f_max = 80 Hz
+    (0.0125, 'cubic')
+    >>> print(f"{np.sqrt(np.mean(floor.acc**2)):.3f} m/s^2")  # r.m.s. over the run, as asked
+    0.800 m/s^2
     """
     for name, v in (("duration", duration), ("f_min", f_min), ("f_max", f_max), ("rms", rms)):
         if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):

@@ -38,7 +38,20 @@ _TIME_UNITS = {"s", "sec"}
 
 
 def read_floor_csv(path, *, max_samples: int = MAX_SAMPLES) -> Tabulated:
-    """The floor acceleration of a CSV file (layouts in the module docstring) as a uniform :class:`Tabulated`."""
+    """The floor acceleration of a CSV file (layouts in the module docstring) as a uniform :class:`Tabulated`.
+
+    Examples
+    --------
+    >>> import pathlib
+    >>> import tempfile
+    >>> import pneuseat as ps
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     path = pathlib.Path(folder, "floor.csv")
+    ...     _ = path.write_text("# rate = 100 Hz\\nacc [m/s^2]\\n0.0\\n0.5\\n1.0\\n0.5\\n0.0\\n")
+    ...     floor = ps.read_floor_csv(path)
+    >>> floor.t.tolist(), floor.acc.tolist()  # s (sample i at i / rate), m/s^2
+    ([0.0, 0.01, 0.02, 0.03, 0.04], [0.0, 0.5, 1.0, 0.5, 0.0])
+    """
     p = Path(path)
     where = p.name
     if not p.is_file():

@@ -202,7 +202,15 @@ INPUT_CLASSES: dict[str, InputClass] = _build()
 
 
 def input_class(name: str) -> InputClass:
-    """The input class called ``name`` ("EM3", "em3" and "EM 3" alike); :class:`InputError` lists the valid ones."""
+    """The input class called ``name`` ("EM3", "em3" and "EM 3" alike); :class:`InputError` lists the valid ones.
+
+    Examples
+    --------
+    >>> import pneuseat as ps
+    >>> em3 = ps.input_class("em 3")
+    >>> em3.name, em3.f_min, em3.f_max, em3.target_rms  # band in Hz, target r.m.s. in m/s^2
+    ('EM3', 0.89, 11.22, 1.73)
+    """
     key = str(name).replace(" ", "").replace("_", "").upper()
     try:
         return INPUT_CLASSES[key]
@@ -223,6 +231,17 @@ def class_floor(
     """A floor acceleration (m/s^2) of ``duration`` s whose PSD is the class's target between ``f_lo`` and ``f_hi``
     (default the class's band, 0.89-11.22 or 0.89-17.78 Hz), random phases from ``seed``, sampled at ``rate`` Hz
     (default 200 Hz) and joined by a cubic spline. The floor starts at rest and is ramped in over ``ramp_time`` s.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pneuseat as ps
+    >>> floor = ps.class_floor("EM3", 60.0, seed=1)
+    >>> floor.describe()
+    'EM3 floor (0.89-11.22 Hz, seed 1): 12001 samples at 200 Hz'
+    >>> steady = floor.acc[floor.t > 1.0]  # after the 1 s ramp-in, m/s^2
+    >>> print(f"{np.sqrt(np.mean(steady**2)):.2f} m/s^2, target {ps.input_class('EM3').target_rms} m/s^2")
+    1.73 m/s^2, target 1.73 m/s^2
     """
     ic = input_class(name)
     lo = ic.f_min if f_lo is None else f_lo
