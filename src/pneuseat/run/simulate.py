@@ -56,6 +56,19 @@ def simulate(
         The recorded valve command u(t), V (``Tabulated(t, u)``, linear between samples, covering on_at to the
         end of the run), for ``controller="command"`` only: from ``on_at`` it drives the valve, saturated to the
         valve's range (docs/controllers.md, "command").
+
+    Examples
+    --------
+    The paper's Fig 4 run, shortened: a 2 Hz sine floor, the PID switched on at 2 s.
+
+    >>> import numpy as np
+    >>> import pneuseat as ps
+    >>> res = ps.simulate("paper", "pid", ps.Sine(freq_hz=2.0, accel_amp=1.0), duration=4.0, on_at=2.0)
+    >>> z = res["z"][res.t > 1.0]  # floor displacement after the 1 s ramp-in, m
+    >>> print(f"{(z.max() - z.min()) / 2 * 1e3:.2f} mm")  # its amplitude: 1 m/s^2 / (4 pi rad/s)^2 = 6.33 mm
+    6.33 mm
+    >>> res["q_acc"].shape == res.t.shape  # the operator's acceleration, m/s^2, one value per sample
+    True
     """
     params = as_params(params)
     exc = as_excitation(excitation)

@@ -113,6 +113,8 @@ class StreamedRun:
     duration: float
 
     def summary(self) -> dict:
+        """The metrics with the flags, the air used (kg, and kg/s on average) and the solver's counters, in one
+        dict."""
         d = dict(self.metrics)
         d.update(
             {
@@ -148,6 +150,18 @@ def simulate_streamed(
     checked as :func:`~pneuseat.run.simulate.simulate` checks them; ``command`` is the recorded valve command of
     ``controller="command"``, as there. ``accelerations=False``: the metrics are only the seat's height range
     and the valve's saturation (:class:`RunningMetrics`), for a caller that weights the accelerations itself.
+
+    Examples
+    --------
+    A 2 Hz sine floor started without a ramp, 4 s in chunks of 1 s; the floor's r.m.s. and crest factor are a
+    sine's, amplitude / sqrt(2) and sqrt(2):
+
+    >>> import pneuseat as ps
+    >>> run = ps.simulate_streamed("paper", "pid", ps.Sine(2.0, accel_amp=1.0, ramp_time=0.0), duration=4.0, chunk=1.0)
+    >>> print(f"floor r.m.s. {run.metrics['z_rms']:.3f} m/s^2, crest {run.metrics['z_crest']:.3f}")
+    floor r.m.s. 0.707 m/s^2, crest 1.414
+    >>> run.end_stop_hits, run.invalid_from
+    (0, None)
     """
     params = as_params(params)
     exc = as_excitation(excitation)

@@ -17,6 +17,16 @@ class SolverOptions:
     largest step, s. probe_dt: the largest spacing of the guard probes inside a step that the bounds of its dense
     output do not clear of mode switches, s (a stick or valve excursion shorter than that between two probes can
     be missed). max_steps: step budget; a run that exhausts it stops with a clear error.
+
+    Examples
+    --------
+    >>> import pneuseat as ps
+    >>> opts = ps.SolverOptions(output_rate=200.0)  # samples/s kept in the result
+    >>> res = ps.simulate("paper", "pid", ps.Sine(freq_hz=2.0), duration=2.0, options=opts)
+    >>> res.t.size, float(res.t[1])  # 2 s at 200 samples/s and both ends; spacing in s
+    (401, 0.005)
+    >>> opts.tighter().rtol  # both tolerances times 0.01, for a convergence check
+    1e-08
     """
 
     rtol: float = 1e-6

@@ -120,6 +120,17 @@ class Result:
     ``invalid_from`` is the first time the operator's downward acceleration exceeded g (the paper's condition
     for leaving the seat): the model is not valid after it. ``end_stop_hits`` counts the bumper contacts,
     ``separation_events`` the times the operator would leave the seat.
+
+    Examples
+    --------
+    >>> import pneuseat as ps
+    >>> res = ps.simulate("paper", "passive", ps.Sine(freq_hz=2.0, accel_amp=1.0), duration=3.0)
+    >>> res.t.size  # 3 s at the default output rate of 1000 samples/s, both ends included
+    3001
+    >>> print(f"{res['z_acc'][res.t > 1.0].max():.3f} m/s^2")  # the floor's amplitude as asked, after the 1 s ramp
+    1.000 m/s^2
+    >>> print(res.end_stop_hits, res.invalid_from)  # a gentle run: no bumper contact, valid throughout
+    0 None
     """
 
     t: np.ndarray
@@ -168,10 +179,12 @@ class Result:
 
     @property
     def end_stop_hits(self) -> int:
+        """Number of contacts with the end-stop bumpers at either end of the stroke during the run."""
         return int(self.info[I_HITS])
 
     @property
     def separation_events(self) -> int:
+        """Number of separations: times the operator's downward acceleration began to exceed g (leaving the seat)."""
         return int(self.info[I_SEP])
 
     @property
@@ -262,7 +275,15 @@ class Result:
         return arr[:, col]
 
     def to_dataframe(self):
-        """All signals as a pandas DataFrame, one column per signal (SI units, see :data:`SIGNALS`)."""
+        """All signals as a pandas DataFrame, one column per signal (SI units, see :data:`SIGNALS`).
+
+        Examples
+        --------
+        >>> import pneuseat as ps
+        >>> df = ps.simulate("paper", "pid", ps.Sine(freq_hz=2.0), duration=2.0).to_dataframe()
+        >>> list(df.columns[:4]), len(df)  # time (s), floor displacement (m), velocity (m/s), acceleration (m/s^2)
+        (['t', 'z', 'z_vel', 'z_acc'], 2001)
+        """
         import pandas as pd
 
         names = [*SIGNALS, *self.component_signals()]
