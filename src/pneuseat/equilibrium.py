@@ -37,6 +37,7 @@ class Equilibrium:
 
     @property
     def gauge(self) -> float:
+        """Chamber gauge pressure p - p_atm, Pa."""
         return self.p - self._p_atm
 
     @property
@@ -48,6 +49,8 @@ class Equilibrium:
 
     @property
     def f_pressure_held(self) -> float:
+        """Natural frequency of the linear seat with the pressure held by a regulator, Hz:
+        sqrt(k_pressure_held/m)/(2 pi)."""
         return math.sqrt(max(self.k_pressure_held, 0.0) / self.mass) / (2 * math.pi)
 
     _p_atm: float = 1.01325e5
@@ -66,6 +69,24 @@ def equilibrium(params: ParameterSet, mass: float | None = None) -> Equilibrium:
     static loads, and their states are measured from those static positions (they start at 0).
     Raises a :class:`ParameterError` with the numbers when the supply cannot hold the seat or the relief spring
     alone would lift it.
+
+    Examples
+    --------
+    >>> import pneuseat as ps
+    >>> params = ps.load_params("paper")
+    >>> eq = ps.equilibrium(params)
+    >>> print(f"{eq.p / 1e3:.2f} kPa")  # absolute chamber pressure at the ride height
+    257.52 kPa
+
+    The same pressure by hand, from the force balance A (p - p_atm) + c (s_max - s) = G n, with the operator's
+    weight G = m g, the lever ratio n, the relief spring c and s_max = min_length + stroke:
+
+    >>> G = params.get("seat.mass") * 9.81  # N
+    >>> s_max = params.get("cylinder.min_length") + params.get("cylinder.stroke")  # m
+    >>> spring = params.get("spring.stiffness") * (s_max - eq.s)  # N
+    >>> p = params.get("air.p_atm") + (G * eq.lever - spring) / params.get("cylinder.area")
+    >>> print(f"{p / 1e3:.2f} kPa")
+    257.52 kPa
     """
     c, mech = params.cylinder, params.mechanism
     m = params.seat.mass if mass is None else mass

@@ -208,6 +208,22 @@ def linearize(params, controller: str = "passive", kink: str = "zero-net-flow", 
     The plant is linearised with the valve command as an input, one-sidedly on each side of the closed position;
     the controller's command and states are linearised separately (they have no kink) and the loop is closed with
     the valve gain of the ``kink`` rule (:func:`pneuseat.linear_plant.kink_gain_weight`).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pneuseat as ps
+    >>> lin = ps.linearize("paper", "passive")
+    >>> lin.states  # the state vector x of dx/dt = A x + B a_floor, deviations from the equilibrium
+    ('y - y0 [m]', 'dy/dt [m/s]', 'p [Pa]', 'T [K]')
+
+    The seat's mode: a pair of poles whose modulus is the undamped natural frequency sqrt(k/m), with k the passive
+    stiffness of the equilibrium (the two other poles are zero: conserved quantities of the shut chamber).
+
+    >>> mode = lin.poles[-1]
+    >>> eq = ps.equilibrium(ps.load_params("paper"))
+    >>> print(f"{abs(mode) / (2 * np.pi):.3f} Hz, sqrt(k/m): {np.sqrt(eq.k_passive / eq.mass) / (2 * np.pi):.3f} Hz")
+    2.023 Hz, sqrt(k/m): 2.023 Hz
     """
     setup = LoopSetup(params, controller, kink, rel_step)
     A, B, C, D = assemble(setup.plant, setup.linear_controller())

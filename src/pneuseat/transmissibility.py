@@ -46,18 +46,22 @@ class Transmissibility:
 
     @property
     def controllers(self) -> list[str]:
+        """The controllers of the curves, in the order they were asked for."""
         return list(self.curves)
 
     @property
     def resonance_hz(self) -> dict[str, float]:
+        """Controller -> frequency of the curve's maximum, Hz (refined by a parabola through the points around it)."""
         return {c: resonance(self.freqs_hz, a)[0] for c, a in self.curves.items()}
 
     @property
     def peak(self) -> dict[str, float]:
+        """Controller -> the curve's maximum transmissibility (dimensionless, at :attr:`resonance_hz`)."""
         return {c: resonance(self.freqs_hz, a)[1] for c, a in self.curves.items()}
 
     @property
     def isolation_above_hz(self) -> dict[str, float | None]:
+        """Controller -> frequency above which the curve stays below 1, Hz (None: it ends at or above 1)."""
         return {c: isolation_above(self.freqs_hz, a) for c, a in self.curves.items()}
 
     def peak_reduction(self, active: str = "pid", passive: str = "passive") -> float:
@@ -205,6 +209,23 @@ def transmissibility(
     level's, with every level in ``.levels``. ``disp_amp`` (m, or a list) instead gives every frequency the same
     floor displacement amplitude (a seat test's constant-stroke sweep; the floor acceleration then grows as
     disp_amp (2 pi f)^2). ``progress(done, total)`` is called between batches.
+
+    Examples
+    --------
+    The linearised passive seat (``method="nonlinear"`` runs a sine dwell per frequency instead, seconds each):
+
+    >>> import numpy as np
+    >>> import pneuseat as ps
+    >>> tr = ps.transmissibility("paper", ["passive"], np.linspace(0.1, 10.0, 100), method="linear")
+    >>> print(f"{tr.curves['passive'][0]:.2f}")  # far below resonance the seat moves with the floor
+    1.00
+
+    A spring and damper between floor and seat transmit exactly 1 at sqrt(2) times the natural frequency, whatever
+    the damping:
+
+    >>> f_n = ps.equilibrium(ps.load_params("paper")).f_passive  # Hz
+    >>> print(f"{tr.isolation_above_hz['passive']:.2f} Hz, sqrt(2) f_n = {np.sqrt(2) * f_n:.2f} Hz")
+    2.86 Hz, sqrt(2) f_n = 2.86 Hz
     """
     params = as_params(params)
     freqs = np.linspace(0.5, 10.0, 40) if freqs_hz is None else freqs_hz

@@ -266,6 +266,17 @@ def stability_margins(
 
     The loop is opened at the valve command (:func:`pneuseat.linearize.open_loop`, the valve-kink gain of the
     ``kink`` rule in it). A passive seat gives its poles and ``applicable=False`` (no loop, no margins).
+
+    Examples
+    --------
+    >>> import pneuseat as ps
+    >>> m = ps.stability_margins("paper", "pid")
+    >>> m.stable, m.gain_margin  # the open loop never crosses the negative real axis beyond -1
+    (True, inf)
+    >>> print(f"{m.phase_margin_deg:.0f} deg at {m.gain_crossover_hz:.2f} Hz")
+    73 deg at 0.17 Hz
+    >>> ps.stability_margins("paper", "passive").applicable  # the valve is shut: no loop
+    False
     """
     params = as_params(params)
     controller_code(controller)
