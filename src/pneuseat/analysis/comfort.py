@@ -51,7 +51,16 @@ COMFORT_CATEGORIES = (
 
 def comfort_reaction(a_w: float) -> list[str]:
     """Every ISO 2631-1 Annex C comfort reaction whose band holds ``a_w`` (m/s^2), mildest first; e.g. 0.6 ->
-    ["a little uncomfortable", "fairly uncomfortable"]."""
+    ["a little uncomfortable", "fairly uncomfortable"].
+
+    Examples
+    --------
+    >>> import pneuseat as ps
+    >>> ps.comfort_reaction(0.6)  # Annex C's bands overlap: 0.315-0.63 and 0.5-1 m/s^2 both hold 0.6
+    ['a little uncomfortable', 'fairly uncomfortable']
+    >>> ps.comfort_reaction(0.2)  # below 0.315 m/s^2
+    ['not uncomfortable']
+    """
     if not (isinstance(a_w, (int, float, np.floating, np.integer)) and math.isfinite(a_w) and a_w >= 0):
         raise InputError(f"a_w = {a_w!r} must be a finite, non-negative acceleration in m/s^2")
     out = []
@@ -68,7 +77,14 @@ def comfort_reaction(a_w: float) -> list[str]:
 
 
 def daily_exposure(a_w: float, exposure_hours: float) -> float:
-    """A(8) = a_w sqrt(T / 8 h), m/s^2: the 8-hour energy-equivalent of ``a_w`` felt ``exposure_hours`` a day."""
+    """A(8) = a_w sqrt(T / 8 h), m/s^2: the 8-hour energy-equivalent of ``a_w`` felt ``exposure_hours`` a day.
+
+    Examples
+    --------
+    >>> import pneuseat as ps
+    >>> ps.daily_exposure(0.5, 2.0)  # m/s^2: 0.5 sqrt(2 h / 8 h) = 0.5 / 2
+    0.25
+    """
     for name, v, hi in (("a_w", a_w, math.inf), ("exposure_hours", exposure_hours, 24.0)):
         if not (isinstance(v, (int, float, np.floating, np.integer)) and math.isfinite(v) and 0 <= v <= hi):
             raise InputError(f"{name} = {v!r} must be a number within [0, {hi:g}]")
@@ -202,7 +218,22 @@ class _Channel:
 def comfort_metrics(acc, fs: float, weighting: str = "Wk", tau: float = TAU, running: str = "linear") -> dict:
     """ISO 2631-1 metrics of the acceleration ``acc`` (m/s^2, sampled at ``fs`` Hz >= 250):
     ``{a_w, a_rms, vdv, mtvv, crest}`` (a_rms unweighted, the others of the ``weighting``-weighted signal; MTVV from
-    the running r.m.s. ``running`` with integration time ``tau``)."""
+    the running r.m.s. ``running`` with integration time ``tau``).
+
+    Examples
+    --------
+    A 1 m/s^2 sine at 6.31 Hz (the centre of the 6.3 Hz third-octave band) for 10 s, sampled at 1 kHz:
+
+    >>> import numpy as np
+    >>> import pneuseat as ps
+    >>> fs = 1000.0  # Hz
+    >>> t = np.arange(0.0, 10.0, 1 / fs)
+    >>> m = ps.comfort_metrics(np.sin(2 * np.pi * 10**0.8 * t), fs)
+    >>> print(f"a_rms {m['a_rms']:.3f} m/s^2")  # a sine's r.m.s.: amplitude / sqrt(2)
+    a_rms 0.707 m/s^2
+    >>> print(f"a_w / a_rms {m['a_w'] / m['a_rms']:.2f}")  # Wk's factor at 6.3 Hz: 1.054 (ISO 2631-1 Table 3)
+    a_w / a_rms 1.05
+    """
     x = _signal(acc)
     get_weighting(weighting)
     fs = check_sample_rate(fs)

@@ -153,7 +153,19 @@ def metric_names(reported_by: str | None = None) -> list[str]:
 
 
 def check_metric(name: str) -> Metric:
-    """The :class:`Metric` called ``name``; an unknown name is an InputError listing the valid ones."""
+    """The :class:`Metric` called ``name``; an unknown name is an InputError listing the valid ones.
+
+    Examples
+    --------
+    >>> import pneuseat as ps
+    >>> m = ps.check_metric("seat_value")
+    >>> m.unit, m.description
+    ('-', 'SEAT value: a_w of the seat over a_w of the floor (ISO 7096, ISO 10326-1)')
+    >>> ps.check_metric("seat value")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    pneuseat.errors.InputError: unknown metric 'seat value'; valid: ...
+    """
     try:
         return METRICS[name]
     except (KeyError, TypeError):

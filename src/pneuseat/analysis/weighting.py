@@ -253,6 +253,22 @@ def apply_weighting(signal_in, fs: float, name: str, zi=None) -> tuple[np.ndarra
 
     ``zi`` is the state to start from (None: at rest); passing each call's ``zf`` as the next call's ``zi`` filters
     a signal chunk by chunk exactly as in one piece.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pneuseat as ps
+    >>> fs = 1000.0  # Hz
+    >>> t = np.arange(0.0, 10.0, 1 / fs)
+    >>> a = np.sin(2 * np.pi * 10**0.8 * t)  # 1 m/s^2 at 6.31 Hz, the 6.3 Hz band's centre
+    >>> y, zf = ps.apply_weighting(a, fs, "Wk")
+    >>> gain = np.sqrt(np.mean(y[5000:] ** 2) / np.mean(a[5000:] ** 2))  # after the filter's start
+    >>> print(f"{gain:.2f}")  # ISO 2631-1 Table 3: Wk = 1.054 at 6.3 Hz
+    1.05
+    >>> y1, z1 = ps.apply_weighting(a[:3000], fs, "Wk")  # in two chunks, the state carried over
+    >>> y2, _ = ps.apply_weighting(a[3000:], fs, "Wk", zi=z1)
+    >>> bool(np.allclose(np.concatenate([y1, y2]), y))
+    True
     """
     sos = weighting_sos(name, fs)
     x = np.asarray(signal_in, dtype=float)
