@@ -67,9 +67,12 @@ class Evaluation:
     weighted: dict = field(default_factory=dict)
 
     def to_json(self) -> dict:
+        """The rows as the JSON document ``{"results": [row, ...]}`` (SI units; the row keys of :func:`evaluate`)."""
         return {"results": self.rows}
 
     def to_dataframe(self):
+        """The rows as a pandas DataFrame, one row per input x controller: the seat's metrics as columns, the
+        floor's as ``floor_*`` columns, the comfort categories joined by "; "."""
         import pandas as pd
 
         flat = []
@@ -164,6 +167,20 @@ def evaluate(
     the seat's full travel), ``end_stop_hits``, ``separation_events``, ``valve_saturation_fraction`` (share of the
     output samples with the valve command at a limit of its range; 0 for the passive seat), ``invalid_from`` and
     ``air_g_per_s``.
+
+    Examples
+    --------
+    A short test on the EM3 input (ISO 7096 runs 180 s; 10 s is the shortest allowed):
+
+    >>> import pneuseat as ps
+    >>> ev = ps.evaluate("paper", ["EM3"], ["pid"], duration=10.0)
+    >>> row = ev.rows[0]
+    >>> row["input"], row["controller"], sorted(row["seat"])
+    ('EM3', 'pid', ['a_rms', 'a_w', 'crest', 'mtvv', 'vdv'])
+    >>> row["seat_value"] == row["seat"]["a_w"] / row["floor"]["a_w"]  # the SEAT value, by its definition
+    True
+    >>> ev.to_dataframe().shape[0]  # one row per input x controller
+    1
     """
     from ..params import as_params
 

@@ -95,6 +95,7 @@ class SweepSpec:
     source: str = field(default="<dict>", compare=False)
 
     def to_dict(self) -> dict:
+        """The spec as a plain dict of its fields (without ``source``), the form a study file's content takes."""
         d = asdict(self)
         d.pop("source")
         return d

@@ -115,6 +115,17 @@ def tune_linear(
     bumpers (``end_stop_margin`` <= 1). Seconds, not minutes; the prediction ignores friction, the end stops and
     the valve's limits, so polish on the nonlinear model:
     ``tune(params, controller, input, start=tune_linear(...))``.
+
+    Examples
+    --------
+    A quick search (one generation; the default 60 take seconds):
+
+    >>> import pneuseat as ps
+    >>> r = ps.tune_linear("paper", "pdd2", "EM3", maxiter=1, n_freq=101)
+    >>> sorted(r.gains)
+    ['pdd2.k1', 'pdd2.k2']
+    >>> r.feasible, r.after["a_w"] < r.before["a_w"]  # within the limits, and the predicted a_w (m/s^2) is lower
+    (True, True)
     """
     from scipy import optimize
 
