@@ -113,8 +113,7 @@ class StreamedRun:
     duration: float
 
     def summary(self) -> dict:
-        """The metrics with the flags, the air used (kg, and kg/s on average) and the solver's counters, in one
-        dict."""
+        """The metrics with the flags, the air used (kg, kg/s) and the solver's counters, as one dict."""
         d = dict(self.metrics)
         d.update(
             {

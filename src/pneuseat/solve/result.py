@@ -179,12 +179,12 @@ class Result:
 
     @property
     def end_stop_hits(self) -> int:
-        """Number of contacts with the end-stop bumpers at either end of the stroke during the run."""
+        """Number of new end-stop contacts during the run."""
         return int(self.info[I_HITS])
 
     @property
     def separation_events(self) -> int:
-        """Number of separations: times the operator's downward acceleration began to exceed g (leaving the seat)."""
+        """Number of times the operator's downward acceleration crossed g (d2q/dt2 < -g)."""
         return int(self.info[I_SEP])
 
     @property

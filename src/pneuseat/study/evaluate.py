@@ -67,12 +67,11 @@ class Evaluation:
     weighted: dict = field(default_factory=dict)
 
     def to_json(self) -> dict:
-        """The rows as the JSON document ``{"results": [row, ...]}`` (SI units; the row keys of :func:`evaluate`)."""
+        """The rows as the issue's JSON form: ``{"results": rows}``."""
         return {"results": self.rows}
 
     def to_dataframe(self):
-        """The rows as a pandas DataFrame, one row per input x controller: the seat's metrics as columns, the
-        floor's as ``floor_*`` columns, the comfort categories joined by "; "."""
+        """One row per input x controller: the seat's metrics, the floor's as ``floor_*`` columns, the comfort."""
         import pandas as pd
 
         flat = []

@@ -95,7 +95,7 @@ class SweepSpec:
     source: str = field(default="<dict>", compare=False)
 
     def to_dict(self) -> dict:
-        """The spec as a plain dict of its fields (without ``source``), the form a study file's content takes."""
+        """The study as a plain dict (the content of a study file), without its source."""
         d = asdict(self)
         d.pop("source")
         return d
