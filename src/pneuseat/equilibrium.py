@@ -68,6 +68,24 @@ def equilibrium(params: ParameterSet, mass: float | None = None) -> Equilibrium:
     static loads, and their states are measured from those static positions (they start at 0).
     Raises a :class:`ParameterError` with the numbers when the supply cannot hold the seat or the relief spring
     alone would lift it.
+
+    Examples
+    --------
+    >>> import pneuseat as ps
+    >>> params = ps.load_params("paper")
+    >>> eq = ps.equilibrium(params)
+    >>> print(f"{eq.p / 1e3:.2f} kPa")  # absolute chamber pressure at the ride height
+    257.52 kPa
+
+    The same pressure by hand, from the force balance A (p - p_atm) + c (s_max - s) = G n, with the operator's
+    weight G = m g, the lever ratio n, the relief spring c and s_max = min_length + stroke:
+
+    >>> G = params.get("seat.mass") * 9.81  # N
+    >>> s_max = params.get("cylinder.min_length") + params.get("cylinder.stroke")  # m
+    >>> spring = params.get("spring.stiffness") * (s_max - eq.s)  # N
+    >>> p = params.get("air.p_atm") + (G * eq.lever - spring) / params.get("cylinder.area")
+    >>> print(f"{p / 1e3:.2f} kPa")
+    257.52 kPa
     """
     c, mech = params.cylinder, params.mechanism
     m = params.seat.mass if mass is None else mass

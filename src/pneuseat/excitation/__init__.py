@@ -36,6 +36,15 @@ class Sine:
 
     Give ``accel_amp`` (m/s^2) or ``disp_amp`` (m), not both; with neither, the parameter set's
     ``excitation.accel_amp`` is used. ``ramp_time`` defaults to the set's ``excitation.ramp_time``.
+
+    Examples
+    --------
+    >>> import pneuseat as ps
+    >>> sine = ps.Sine(freq_hz=2.0, accel_amp=1.0)
+    >>> print(f"{sine.displacement_amplitude() * 1e3:.3f} mm")  # Z = a / (2 pi f)^2 = 1 / (4 pi)^2 m
+    6.333 mm
+    >>> print(f"{ps.Sine(freq_hz=2.0, disp_amp=0.01).acceleration_amplitude():.4f} m/s^2")  # Z (2 pi f)^2 = 0.16 pi^2
+    1.5791 m/s^2
     """
 
     freq_hz: float
@@ -103,6 +112,18 @@ class Tabulated:
     A non-uniform grid is resampled onto a uniform one at its smallest spacing. Velocity and displacement are the
     exact integrals of the interpolated acceleration, starting from rest. Given as ``command=`` to a run of
     controller ``command``, the table holds the valve command in V instead (linear; docs/controllers.md).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pneuseat as ps
+    >>> t = np.arange(0.0, 4.0, 0.005)  # s, 200 samples a second
+    >>> floor = ps.Tabulated(t, 0.5 * np.sin(2 * np.pi * 1.5 * t), name="1.5 Hz")  # m/s^2
+    >>> floor.describe()
+    '1.5 Hz: 800 samples at 200 Hz'
+    >>> res = ps.simulate("paper", "passive", floor, duration=3.0)
+    >>> print(f"{np.abs(res['z_acc']).max():.2f} m/s^2")  # the table's amplitude, linear between samples
+    0.50 m/s^2
     """
 
     t: np.ndarray
@@ -244,6 +265,16 @@ def random_floor(
     """A random floor acceleration (m/s^2): random phases on a spectrum between f_min and f_max, reproducible by
     ``seed``, scaled to ``rms`` over the run. The spectrum is flat (band-limited white) unless ``psd(f)`` gives its
     shape. Smoothly ramped in over ``ramp_time``; sampled at ``rate`` (default 8 f_max) and joined by a cubic spline.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pneuseat as ps
+    >>> floor = ps.random_floor(10.0, seed=1, f_min=1.0, f_max=10.0, rms=0.8)
+    >>> floor.dt, floor.interpolation  # s: sampled at 8 f_max = 80 Hz
+    (0.0125, 'cubic')
+    >>> print(f"{np.sqrt(np.mean(floor.acc**2)):.3f} m/s^2")  # r.m.s. over the run, as asked
+    0.800 m/s^2
     """
     for name, v in (("duration", duration), ("f_min", f_min), ("f_max", f_max), ("rms", rms)):
         if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):

@@ -166,6 +166,20 @@ def evaluate(
     the seat's full travel), ``end_stop_hits``, ``separation_events``, ``valve_saturation_fraction`` (share of the
     output samples with the valve command at a limit of its range; 0 for the passive seat), ``invalid_from`` and
     ``air_g_per_s``.
+
+    Examples
+    --------
+    A short test on the EM3 input (ISO 7096 runs 180 s; 10 s is the shortest allowed):
+
+    >>> import pneuseat as ps
+    >>> ev = ps.evaluate("paper", ["EM3"], ["pid"], duration=10.0)
+    >>> row = ev.rows[0]
+    >>> row["input"], row["controller"], sorted(row["seat"])
+    ('EM3', 'pid', ['a_rms', 'a_w', 'crest', 'mtvv', 'vdv'])
+    >>> row["seat_value"] == row["seat"]["a_w"] / row["floor"]["a_w"]  # the SEAT value, by its definition
+    True
+    >>> ev.to_dataframe().shape[0]  # one row per input x controller
+    1
     """
     from ..params import as_params
 
