@@ -3,22 +3,17 @@
 
 from __future__ import annotations
 
-import json
 import os
 import re
 import shutil
 import subprocess
 import sys
 import threading
-import urllib.error
-import urllib.request
-from pathlib import Path
 
 import pytest
+from app_helpers import cli_env
 
 from pneuseat.app.server import App, make_server
-
-SRC = Path(__file__).resolve().parents[2] / "src"
 
 
 @pytest.fixture(scope="module")
@@ -31,30 +26,6 @@ def live():
     yield f"http://127.0.0.1:{server.server_address[1]}", app
     server.shutdown()
     server.server_close()
-
-
-def call(url: str, body=None, raw: bytes | None = None, headers: dict | None = None) -> tuple[int, dict | bytes]:
-    """GET (body None) or POST JSON; returns (status, decoded JSON or raw bytes)."""
-    data = raw if raw is not None else (None if body is None else json.dumps(body).encode())
-    hdrs = {"Content-Type": "application/json"} if data is not None else {}
-    hdrs.update(headers or {})
-    req = urllib.request.Request(url, data=data, headers=hdrs, method="POST" if data is not None else "GET")
-    try:
-        with urllib.request.urlopen(req, timeout=60) as resp:
-            status, payload = resp.status, resp.read()
-    except urllib.error.HTTPError as err:
-        status, payload = err.code, err.read()
-    try:
-        return status, json.loads(payload)
-    except ValueError:
-        return status, payload
-
-
-def cli_env() -> dict:
-    env = dict(os.environ)
-    env["PYTHONPATH"] = str(SRC) + os.pathsep + env.get("PYTHONPATH", "")
-    env.pop("PNEUSEAT_DEBUG", None)
-    return env
 
 
 @pytest.fixture(scope="module")

@@ -13,8 +13,7 @@ import sys
 import time
 
 import pytest
-
-from conftest import cli_env
+from app_helpers import cli_env
 
 #: Sliders the page must show (issue 17).
 REQUIRED = ("seat.mass", "cylinder.dead_volume", "cylinder.viscous", "pid.kp", "pid.ki")

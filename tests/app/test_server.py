@@ -6,9 +6,9 @@ from __future__ import annotations
 import threading
 
 import pytest
+from app_helpers import call
 from typer.testing import CliRunner
 
-from conftest import call
 from pneuseat.app import limits
 from pneuseat.app.server import DEFAULT_HOST, App
 from pneuseat.cli import app as cli_app
@@ -142,7 +142,7 @@ def test_ctrl_c_stops_the_server_cleanly():
     import subprocess
     import sys
 
-    from conftest import cli_env
+    from app_helpers import cli_env
 
     proc = subprocess.Popen(
         [sys.executable, "-m", "pneuseat", "app", "--no-browser", "--port", "0"],

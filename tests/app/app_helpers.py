@@ -1,0 +1,36 @@
+"""What the design page's tests share besides fixtures (a module of its own: ``from conftest import`` would find
+whichever tests/*/conftest.py is first on the path when the whole suite runs)."""
+
+from __future__ import annotations
+
+import json
+import os
+import urllib.error
+import urllib.request
+from pathlib import Path
+
+SRC = Path(__file__).resolve().parents[2] / "src"
+
+
+def call(url: str, body=None, raw: bytes | None = None, headers: dict | None = None) -> tuple[int, dict | bytes]:
+    """GET (body None) or POST JSON; returns (status, decoded JSON or raw bytes)."""
+    data = raw if raw is not None else (None if body is None else json.dumps(body).encode())
+    hdrs = {"Content-Type": "application/json"} if data is not None else {}
+    hdrs.update(headers or {})
+    req = urllib.request.Request(url, data=data, headers=hdrs, method="POST" if data is not None else "GET")
+    try:
+        with urllib.request.urlopen(req, timeout=60) as resp:
+            status, payload = resp.status, resp.read()
+    except urllib.error.HTTPError as err:
+        status, payload = err.code, err.read()
+    try:
+        return status, json.loads(payload)
+    except ValueError:
+        return status, payload
+
+
+def cli_env() -> dict:
+    env = dict(os.environ)
+    env["PYTHONPATH"] = str(SRC) + os.pathsep + env.get("PYTHONPATH", "")
+    env.pop("PNEUSEAT_DEBUG", None)
+    return env
