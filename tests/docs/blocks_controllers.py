@@ -310,7 +310,8 @@ PARAMETERS: dict[str, list[tuple[str | tuple[str, ...], str, str]]] = {
         ("pdd2.k1", "V s²/m", "chosen: about {c:.1f} kN s/m of damping ({c:.2f} kN s/m with the kink gain above)"),
         ("pdd2.k2", "V s/m", "chosen: softens the air spring by {k:.1f} kN/m"),
         ("pdd2.k3", "V", "chosen: the valve's closed position"),
-        ("pdd2.k_level", "V/m", "chosen: slow ride-height term, integral action through the valve"),
+        ("pdd2.k_level", "V/m", "chosen: eq 13's position term (the meant K3 = −k_level), integral action through "
+         "the valve"),
     ],
     "skyhook": [
         ("skyhook.damping", "N s/m", "chosen, calibrated: SEAT {seat:.2f} on EM3 (60 s, seed 1) with {hits}, {alt:g} "

@@ -144,7 +144,7 @@ def paper_equations() -> list[str]:
     eqs = {int(n) for n in re.findall(r"\beqs? (\d+)", model)}
     src = (measured.ROOT / "src/pneuseat/control/pdd2.py").read_text()
     law = found(re.search(r"\beq(?:uation)?\.? ?\(?(\d+)", src, re.I), "the PDD2 module's equation")
-    return [f"(eqs {min(eqs)}-{max(eqs)})", f"`pdd2` (eq {law.group(1)} with a ride-height term)"]
+    return [f"(eqs {min(eqs)}-{max(eqs)})", f"`pdd2` (eq {law.group(1)} with its position term)"]
 
 
 @measured.pin("readme-python", README)
