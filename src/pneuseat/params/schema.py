@@ -51,7 +51,9 @@ class Cylinder(_Section):
     # at most 5 m: with mechanism.half_link <= 2 m an oblique cylinder is shorter than sqrt(5) 2 m = 4.5 m
     min_length: float = q("m", "cylinder length s at full retraction", gt=0.0, le=5.0)
     stroke: float = q("m", "cylinder stroke s_max - s_min", gt=0.0)
-    dead_volume: float = q("m^3", "chamber volume at full retraction (ports, hose)", gt=0.0, le=0.1)
+    dead_volume: float = q(
+        "m^3", "chamber volume at full retraction, any volume rigidly joined to it included", gt=0.0, le=0.1
+    )
     # at most 1e6 N s/m: 5 mm/s of piston speed would then take 5 kN, the weight of the heaviest load allowed
     viscous: float = q("N s/m", "viscous friction coefficient k (eq 5)", ge=0.0, le=1.0e6)
     ride_position: float = q("-", "ride height as a fraction of the stroke", gt=0.0, lt=1.0)
@@ -121,7 +123,9 @@ class PDD2(_Section):
     k1: float = q("V s^2/m", "K1, gain on the relative acceleration (eq 13)", ge=-3.0e4, le=3.0e4)
     k2: float = q("V s/m", "K2, gain on the relative velocity (eq 13)", ge=-3.0e5, le=3.0e5)
     k3: float = q("V", "K3, constant term (eq 13)", ge=-COMMAND_SPAN_V, le=COMMAND_SPAN_V)
-    k_level: float = q("V/m", "ride-height (levelling) gain on y_ref - y, added to eq 13", ge=-3.0e7, le=3.0e7)
+    k_level: float = q(
+        "V/m", "eq 13's position term: the gain on y_ref - y (the meant K3 = -k_level)", ge=-3.0e7, le=3.0e7
+    )
 
 
 class Control(_Section):
