@@ -92,6 +92,29 @@ def em3_steps(controller: str, rtol: float) -> dict:
     return simulate_streamed(paper(), controller, floor.excitation, 30.0, options=opts).stats
 
 
+# ---- docs/model.md "Supply" and docs/controllers.md's PID (tests/docs/blocks_supply.py) -----------------------
+
+
+def fig4_settings() -> dict:
+    """The study's Fig 4 run as ``run_study`` makes it by default: frequency, switch-on time and duration."""
+    import inspect
+
+    from pneuseat.study import run_study
+
+    defaults = inspect.signature(run_study).parameters
+    return {k: defaults[k].default for k in ("freq_hz", "on_at", "duration")}
+
+
+@functools.cache
+def fig4_supply(pressure: float) -> dict:
+    """The summary of the study's Fig 4 run (PID, a sine at the set's ``excitation.accel_amp``) on the paper set
+    with ``supply.pressure`` = ``pressure`` Pa."""
+    p = paper().replace({"supply.pressure": pressure}, source="docs: the reading of p_0")
+    f = fig4_settings()
+    exc = ps.Sine(f["freq_hz"], accel_amp=p.excitation.accel_amp)
+    return ps.simulate(p, "pid", exc, duration=f["duration"], on_at=f["on_at"]).summary()
+
+
 # ---- docs/controllers.md (tests/docs/blocks_controllers.py) ---------------------------------------------------
 
 #: The 19 frequencies of docs/controllers.md's table of the six controllers, Hz.
