@@ -82,9 +82,9 @@ def supply_reading() -> str:
         f"absolute or gauge. The `paper` set reads it as **{a['p0'] / 1e5:g} bar absolute** (our reading, as its "
         "`paper.toml` line and `pneuseat params show` say): the paper writes its pressures absolute and subtracts "
         "p_A where it means gauge (eq 5's A(p − p_A), the PID's error against p_A), and eq 8's β = p/p_0 is a ratio "
-        f"of absolute pressures. Read as a bottle's manometer shows it, {a['p0'] / 1e5:g} bar gauge, it is "
+        "of absolute pressures. Read as gauge, as a bottle's manometer shows it, the same number is "
         f"{g['p0'] / 1e5:.3f} bar absolute. Both readings on the study's Fig 4 run (PID, {s['freq_hz']:g} Hz sine "
-        f"at {p.excitation.accel_amp:g} m/s², on at {s['on_at']:g} s, {s['duration']:g} s; the air over the "
+        f"at {p.excitation.accel_amp:g} m/s² for {s['duration']:g} s, on at {s['on_at']:g} s; the air over the "
         "switched-on part):"
     )
     table = [
@@ -101,8 +101,8 @@ def supply_reading() -> str:
         )
     flow_rise = g["flow"] / a["flow"] - 1
     tail = (
-        f"The chamber at the ride height ({eq.p / 1e5:.3f} bar) is below the critical ratio "
-        f"{float(critical_ratio(p.air.kappa)):.3f} of either supply, so the supply port is choked and passes a flow "
+        f"The chamber at the ride height ({eq.p / 1e5:.3f} bar) is below {float(critical_ratio(p.air.kappa)):.3f} "
+        "(the critical ratio) times either supply pressure, so the supply port is choked and passes a flow "
         f"proportional to p_0: {100 * flow_rise:.0f} % more per volt at {a['p0'] / 1e5:g} bar gauge, a stiffer "
         "filling half of the loop (the exhaust, to the atmosphere, does not change), and a little more air per "
         f"cycle. The cut rises by {100 * _rise('reduction', f):.1f} % and the air drawn by "
