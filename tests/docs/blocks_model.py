@@ -315,7 +315,7 @@ def valve_bullet() -> str:
         "Chosen: critically lapped (no dead band, as the paper's linear design assumes), near-linear, "
         f"{1e6 * full:g} mm² full opening at {v.u_max:g} V / {v.u_min:g} V, flattening over the last {flat:g} V as a "
         f"spool reaching its stop; the exhaust port mirrors the supply port. {1e6 * full:g} mm² passes "
-        f'{1e3 * float(choked):.1f} g/s choked from {ps0 / 1e5:g} bar, the size of a 1/8" proportional valve '
+        f'{1e3 * float(choked):.1f} g/s choked from {ps0 / 1e5:g} bar absolute, the size of a 1/8" proportional valve '
         "(350–700 NL/min nominal)."
     )
     return wrap(text)
