@@ -123,8 +123,25 @@ def test_a_ramped_load_breaks_the_seat_away_at_the_closed_form(paper, direction)
     # the threshold lies between the loads of the last held and the first sliding sample: one output period of
     # the ramp, m RAMP n / RATE = 0.016 N, plus 1e-4 relative for the event's location and the interpolation
     step = paper.seat.mass * RAMP * th["n"] / RATE
-    assert step < 0.02
+    assert step < 0.02 and abs(after) - abs(before) <= 1.01 * step
     tol = 1e-4 * th[direction]
     assert abs(before) - tol <= th[direction] <= abs(after) + tol
     # not F_FS: breakaway at F_FS would have happened 5-7 N of load earlier
     assert abs(before) > th["F_FS"] + 4.0
+
+
+def test_without_the_sliding_pairs_the_seal_breaks_away_at_F_FS(paper):
+    """mu = 0: sliding meets only F_C < F_FS, so the threshold is F_FS itself (the max of the closed form), both
+    ways."""
+    params = paper.replace({"mechanism.mu": 0.0})
+    th = thresholds(params)
+    assert th["phi_up"] == th["phi_dn"] == 1.0
+    assert th["F_C"] < th["F_FS"] and th["up"] == th["down"] == th["F_FS"]
+    step = params.seat.mass * RAMP * th["n"] / RATE
+    for sign in (1.0, -1.0):
+        res = ramp_run(params, sign)
+        k, before, after = first_motion(params, res)
+        assert res["mode"][k] == -sign
+        tol = 1e-4 * th["F_FS"]
+        assert abs(before) - tol <= th["F_FS"] <= abs(after) + tol
+        assert abs(after) - abs(before) <= 1.01 * step
