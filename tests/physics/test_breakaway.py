@@ -145,3 +145,79 @@ def test_without_the_sliding_pairs_the_seal_breaks_away_at_F_FS(paper):
         tol = 1e-4 * th["F_FS"]
         assert abs(before) - tol <= th["F_FS"] <= abs(after) + tol
         assert abs(after) - abs(before) <= 1.01 * step
+
+
+def held_at_constant_pressure(params, dy, seal_only=False):
+    """Closed form: whether the piston, at rest at y0 + dy with the chamber at the equilibrium pressure, stays
+    held. It breaks away only if the holding force m g n - F (eq 5 at rest, F = A (p - p_A) - c (s - s_max))
+    exceeds F_FS *and* sliding the way it is pushed accelerates it: phi_dn (F + F_C)/n < m g (down) or
+    phi_up (F - F_C)/n > m g (up). F_FS and F_C stay those of the equilibrium pressure. ``seal_only``: the
+    first condition alone (breakaway at F_FS)."""
+    th = thresholds(params)
+    y0, _, _ = ride_geometry(params)
+    L, c = params.mechanism.half_link, params.spring.stiffness
+    y = y0 + dy
+    s = math.sqrt(y * y + L * L)
+    n = s / y
+    s_max = params.cylinder.min_length + params.cylinder.stroke
+    F = params.cylinder.area * (th["p"] - params.air.p_atm) - c * (s - s_max)
+    weight = params.seat.mass * 9.81
+    hold = weight * n - F
+    if abs(hold) < th["F_FS"]:
+        return True
+    if seal_only:
+        return False
+    if hold > 0.0:  # pushed down
+        return not eq3_factor(params, y, s, 1.0) * (F + th["F_C"]) / n < weight
+    return not eq3_factor(params, y, s, -1.0) * (F - th["F_C"]) / n > weight
+
+
+def band_edge(held, lo, hi):
+    """The displacement between lo (held) and hi (not held) where ``held`` changes, m, by bisection to 1 nm."""
+    assert held(lo) and not held(hi)
+    while abs(hi - lo) > 1e-9:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if held(mid) else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
+def kernel_held(params):
+    """held(dy): the kernel's choice at rest (solve/events.choose_mode) for the seat at y0 + dy, the pressure at
+    the equilibrium's."""
+    from pneuseat.excitation import Rest
+    from pneuseat.layout import D_MODE, MODE_STICK, N_AUX, X_Y
+    from pneuseat.model import signals
+    from pneuseat.solve.events import choose_mode
+    from pneuseat.solve.record import build_record, initial_state
+
+    P, eq = build_record(params, "passive", Rest(), 1.0)
+    x, d = initial_state(params, eq)
+    d[D_MODE] = MODE_STICK
+    aux = np.empty(N_AUX)
+
+    def held(dy):
+        x[X_Y] = dy
+        signals(0.0, x, d, P, aux)
+        return choose_mode(aux) == MODE_STICK
+
+    return held
+
+
+#: Displacements from the ride height bracketing the dead band's edges, m.
+BRACKET = 0.035
+
+
+def dead_band(held):
+    """(lower, upper) edge of the band of heights about the ride height where ``held``, m."""
+    return band_edge(held, 0.0, -BRACKET), band_edge(held, 0.0, BRACKET)
+
+
+def test_the_dead_band_at_constant_pressure(paper):
+    """At the equilibrium pressure held constant (docs/controllers.md: the PID's levelling at rest) the seat stays
+    wherever it is put within a band set by the breakaway thresholds, wider than F_FS alone would give, both
+    ways; the kernel's mode choice has the closed form's edges."""
+    below, above = dead_band(lambda dy: held_at_constant_pressure(paper, dy))
+    k_below, k_above = dead_band(kernel_held(paper))
+    assert k_below == pytest.approx(below, abs=1e-8) and k_above == pytest.approx(above, abs=1e-8)
+    s_below, s_above = dead_band(lambda dy: held_at_constant_pressure(paper, dy, seal_only=True))
+    assert below < s_below - 5e-4 and above > s_above + 2e-3
