@@ -1,6 +1,7 @@
-"""Measured block of docs/model.md: where the seal breaks away at the ride height (the stick mode's breakaway
-bullet). The closed form (eqs 3, 11, 12 at the equilibrium) and a slowly ramped floor load on the passive seat,
-required to agree; tests/physics/test_breakaway.py checks the same against the paper's equations written out."""
+"""Where the seal breaks away: the measured block of docs/model.md's breakaway bullet (the closed form of eqs 3,
+11, 12 at the ride height and a slowly ramped floor load on the passive seat, required to agree) and the pin of
+docs/controllers.md's dead band at constant pressure (the kernel's mode choice at rest, bisected).
+tests/physics/test_breakaway.py checks both against the paper's equations written out."""
 
 from __future__ import annotations
 
@@ -12,6 +13,7 @@ import runs_b as rb
 from runs_b import require, wrap
 
 PAGE = "docs/model.md"
+CONTROLLERS = "docs/controllers.md"
 #: The floor's acceleration ramp, m/s^3, and the output rate, samples/s (one sample: 0.016 N of load).
 RAMP, RATE = 0.1, 1000.0
 
@@ -86,3 +88,54 @@ def breakaway_bullet() -> str:
         "loads within one output sample (`tests/physics/test_breakaway.py`)."
     )
     return wrap(text)
+
+
+def _band_edge(held, lo: float, hi: float) -> float:
+    """The displacement between lo (held) and hi (not) where ``held`` changes, m, bisected to 1 nm."""
+    require(held(lo) and not held(hi), "the dead band's bracket does not hold the edge")
+    while abs(hi - lo) > 1e-9:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if held(mid) else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
+def dead_band() -> dict[str, float]:
+    """The band of heights about the ride height where the seat at rest stays held with the chamber at the
+    equilibrium pressure, m: the kernel's choice at rest (``choose_mode``), and where |F_hold| < F_FS alone."""
+    from pneuseat.excitation import Rest
+    from pneuseat.layout import A_FFS, A_FHOLD, D_MODE, MODE_STICK, N_AUX, X_Y
+    from pneuseat.model import signals
+    from pneuseat.solve.events import choose_mode
+    from pneuseat.solve.record import build_record, initial_state
+
+    p = rb.paper()
+    P, eq = build_record(p, "passive", Rest(), 1.0)
+    x, d = initial_state(p, eq)
+    d[D_MODE] = MODE_STICK
+    aux = np.empty(N_AUX)
+
+    def at(dy: float) -> np.ndarray:
+        x[X_Y] = dy
+        signals(0.0, x, d, P, aux)
+        return aux
+
+    def held(dy: float) -> bool:
+        return choose_mode(at(dy)) == MODE_STICK
+
+    def seal(dy: float) -> bool:
+        a = at(dy)
+        return abs(a[A_FHOLD]) < a[A_FFS]
+
+    r = 0.035
+    return {"below": _band_edge(held, 0.0, -r), "above": _band_edge(held, 0.0, r),
+            "seal_below": _band_edge(seal, 0.0, -r), "seal_above": _band_edge(seal, 0.0, r)}  # fmt: skip
+
+
+@measured.pin("controllers-dead-band", CONTROLLERS, "the PID levelling's dead band at constant pressure")
+def dead_band_phrase() -> list[str]:
+    """The dead band's edges as docs/controllers.md states them, mm."""
+    b = dead_band()
+    return [
+        f"from {-1e3 * b['below']:.1f} mm below to {1e3 * b['above']:.1f} mm above the ride height",
+        f"F_FS alone would give {-1e3 * b['seal_below']:.1f} and {1e3 * b['seal_above']:.1f} mm",
+    ]
