@@ -5,6 +5,9 @@ from __future__ import annotations
 
 import json
 import os
+import re
+import subprocess
+import sys
 import urllib.error
 import urllib.request
 from pathlib import Path
@@ -34,3 +37,19 @@ def cli_env() -> dict:
     env["PYTHONPATH"] = str(SRC) + os.pathsep + env.get("PYTHONPATH", "")
     env.pop("PNEUSEAT_DEBUG", None)
     return env
+
+
+def start_app() -> tuple[subprocess.Popen, str | None, str]:
+    """``python -m pneuseat app --no-browser --port 0`` started: (the process, the URL it printed on its first
+    stderr line or None, that line)."""
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "pneuseat", "app", "--no-browser", "--port", "0"],
+        stderr=subprocess.PIPE,
+        stdout=subprocess.DEVNULL,
+        text=True,
+        env=cli_env(),
+    )
+    assert proc.stderr is not None
+    line = proc.stderr.readline()
+    m = re.search(r"(http://\S+/)", line)
+    return proc, (m.group(1) if m else None), line

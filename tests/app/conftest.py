@@ -4,14 +4,11 @@
 from __future__ import annotations
 
 import os
-import re
 import shutil
-import subprocess
-import sys
 import threading
 
 import pytest
-from app_helpers import cli_env
+from app_helpers import start_app
 
 from pneuseat.app.server import App, make_server
 
@@ -31,20 +28,11 @@ def live():
 @pytest.fixture(scope="module")
 def app_url():
     """``python -m pneuseat app --no-browser --port 0`` in a subprocess: yields the URL it prints."""
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "pneuseat", "app", "--no-browser", "--port", "0"],
-        stderr=subprocess.PIPE,
-        stdout=subprocess.DEVNULL,
-        text=True,
-        env=cli_env(),
-    )
-    assert proc.stderr is not None
-    line = proc.stderr.readline()
-    m = re.search(r"(http://\S+/)", line)
-    if not m:
+    proc, url, line = start_app()
+    if url is None:
         proc.kill()
         pytest.fail(f"pneuseat app printed no URL: {line!r}")
-    yield m.group(1)
+    yield url
     proc.terminate()
     proc.wait(timeout=10)
 

@@ -139,20 +139,10 @@ def test_the_linearised_curve_on_request_follows_the_floor_at_low_frequency(live
 def test_ctrl_c_stops_the_server_cleanly():
     import re
     import signal
-    import subprocess
-    import sys
 
-    from app_helpers import cli_env
+    from app_helpers import start_app
 
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "pneuseat", "app", "--no-browser", "--port", "0"],
-        stderr=subprocess.PIPE,
-        stdout=subprocess.DEVNULL,
-        text=True,
-        env=cli_env(),
-    )
-    assert proc.stderr is not None
-    line = proc.stderr.readline()
+    proc, _, line = start_app()
     assert re.search(r"http://127\.0\.0\.1:\d+/", line), line
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=30)
