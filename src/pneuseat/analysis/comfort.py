@@ -22,9 +22,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy import signal
 
 from ..errors import InputError
+from .iir import one_pole
 from .weighting import apply_weighting, check_sample_rate, get_weighting, rest_state
 
 #: Integration time of the running r.m.s. (ISO 2631-1 6.3.1 recommends 1 s), s.
@@ -127,7 +127,7 @@ class _RunningMeanSquare:
             ms = (c[n + 1 :] - c[1 : a2.size + 1]) / n
             self.tail = both[-n:]
             return np.maximum(ms, 0.0)
-        ms, self.zi = signal.lfilter([1.0 - self.alpha], [1.0, -self.alpha], a2, zi=self.zi)
+        ms, self.zi = one_pole(self.alpha, a2, self.zi)
         return ms
 
 

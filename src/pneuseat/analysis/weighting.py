@@ -33,9 +33,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import signal
 
 from ..errors import InputError
+from .iir import bilinear_section, sosfilt, zpk_to_sos
 
 #: Lowest sample rate accepted, Hz: the whole-body band reaches 80 Hz (ISO 8041 nominal range 0.5-80 Hz).
 MIN_SAMPLE_RATE = 250.0
@@ -166,10 +166,7 @@ def _bilinear(b, a, fs: float, f_warp: float | None) -> np.ndarray:
     else:
         wp = 2.0 * math.pi * f_warp
         fs_eff = wp / (2.0 * math.tan(wp / (2.0 * fs)))
-    bz, az = signal.bilinear(b, a, fs=fs_eff)
-    bz = np.concatenate([bz, np.zeros(3 - bz.size)])
-    az = np.concatenate([az, np.zeros(3 - az.size)])
-    return np.concatenate([bz / az[0], az / az[0]])
+    return bilinear_section(b, a, fs_eff)
 
 
 def _matched(parts, fs: float, f_lo: float, f_top: float, extra: int = 1) -> np.ndarray:
@@ -202,7 +199,7 @@ def _matched(parts, fs: float, f_lo: float, f_top: float, extra: int = 1) -> np.
     w_roots = np.roots(np.trim_zeros(c[::-1], "f"))
     zeros = np.concatenate([(1.0 + w_roots) / (1.0 - w_roots), -np.ones(order - w_roots.size)])
     gain = c[0] * 2.0**order / np.real(np.prod(1.0 - zeros))  # the numerator at z = 1 is c_0 2^order
-    return signal.zpk2sos(zeros, np.concatenate([poles, np.zeros(extra)]), gain)
+    return zpk_to_sos(zeros, np.concatenate([poles, np.zeros(extra)]), gain)
 
 
 @functools.lru_cache(maxsize=64)
@@ -286,5 +283,4 @@ def apply_weighting(signal_in, fs: float, name: str, zi=None) -> tuple[np.ndarra
             )
     if x.size == 0:
         return x.copy(), zi.copy()
-    y, zf = signal.sosfilt(sos, x, zi=zi)
-    return y, zf
+    return sosfilt(sos, x, zi)
