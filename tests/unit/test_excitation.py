@@ -73,3 +73,26 @@ def test_function_excitation_matches_sine():
     # the table is linear between 0.2 ms samples: its interpolation error is ~ (w h)^2/8 ~ 8e-6 of the amplitude
     assert np.max(np.abs(res_fn["z_acc"] - res_sine["z_acc"])) < 1e-4
     assert np.max(np.abs(res_fn["y"] - res_sine["y"])) < 1e-5
+
+
+@pytest.mark.parametrize("n", [2, 3, 4, 17, 5001])
+def test_natural_spline_curvatures_agree_with_scipy_cubic_spline(n):
+    # scipy.interpolate.CubicSpline (a banded LAPACK solve) as the independent reference for the elimination
+    from scipy.interpolate import CubicSpline
+
+    from pneuseat.excitation import natural_spline_curvatures
+
+    rng = np.random.default_rng(n)
+    a, h = rng.standard_normal(n), 2e-3
+    cs = CubicSpline(h * np.arange(n), a, bc_type="natural")
+    m_ref = np.concatenate([2.0 * cs.c[1], [0.0]])
+    m = natural_spline_curvatures(a, h)
+    np.testing.assert_allclose(m, m_ref, rtol=0, atol=1e-11 * max(1.0, np.abs(m_ref).max()))
+    assert m[0] == 0.0 and m[-1] == 0.0  # the natural end conditions
+
+
+def test_natural_spline_of_a_straight_line_has_no_curvature():
+    from pneuseat.excitation import natural_spline_curvatures
+
+    a = 0.3 + 2.0 * np.arange(50) * 1e-3
+    np.testing.assert_allclose(natural_spline_curvatures(a, 1e-3), 0.0, atol=1e-6)

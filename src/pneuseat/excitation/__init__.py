@@ -15,6 +15,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..layout import EXC_NONE, EXC_SINE, EXC_SPLINE, EXC_TABLE
+from .floor import natural_spline_solve
 
 
 @dataclass(frozen=True)
@@ -207,13 +208,21 @@ class Tabulated:
         return table
 
 
+def natural_spline_curvatures(a: np.ndarray, h: float) -> np.ndarray:
+    """The second derivatives M_i at the knots of the natural cubic spline through ``a`` on a uniform grid of step
+    ``h`` (M_0 = M_(n-1) = 0): the tridiagonal system M_(i-1) + 4 M_i + M_(i+1) = 6 (a_(i+1) - 2 a_i + a_(i-1)) / h^2,
+    diagonally dominant, solved by elimination in O(n) (tests/unit/test_excitation.py compares it with
+    scipy.interpolate.CubicSpline; scipy.interpolate itself takes about 0.5 s to import)."""
+    a = np.ascontiguousarray(a, dtype=float)
+    m = np.zeros(a.size)
+    if a.size:
+        natural_spline_solve(a, float(h), m, np.empty(a.size))
+    return m
+
+
 def _spline_table(a: np.ndarray, h: float) -> np.ndarray:
     """Natural cubic spline of a on a uniform grid: (a, second derivatives M, velocity, displacement at knots)."""
-    from scipy.interpolate import CubicSpline
-
-    n = a.size
-    cs = CubicSpline(h * np.arange(n), a, bc_type="natural")
-    m = np.concatenate([2.0 * cs.c[1], [0.0]])
+    m = natural_spline_curvatures(a, h)
     b = (a[1:] - a[:-1]) / h - h * (2.0 * m[:-1] + m[1:]) / 6.0
     c3 = (m[1:] - m[:-1]) / (6.0 * h)
     dv = h * (a[:-1] + h * (0.5 * b + h * (m[:-1] / 6.0 + h * c3 / 4.0)))

@@ -66,6 +66,30 @@ def table_floor(t, P):
     return disp, vel, acc
 
 
+@njit(cache=True)
+def natural_spline_solve(a, h, m, work):
+    """The knots' second derivatives m of the natural cubic spline through a (uniform step h) by elimination of
+    the tridiagonal system (see :func:`pneuseat.excitation.natural_spline_curvatures`); ``work``: n scratch values."""
+    n = a.shape[0]
+    m[0] = 0.0
+    m[n - 1] = 0.0
+    if n < 3:
+        return
+    # M_(i-1) + 4 M_i + M_(i+1) = 6 (a_(i+1) - 2 a_i + a_(i-1)) / h^2 for i = 1 .. n-2: forward sweep, then back
+    k = 6.0 / (h * h)
+    c_prev = 0.0
+    d_prev = 0.0
+    for i in range(1, n - 1):
+        r = k * (a[i + 1] - 2.0 * a[i] + a[i - 1])
+        den = 4.0 - c_prev
+        c_prev = 1.0 / den
+        d_prev = (r - d_prev) / den
+        work[i] = c_prev
+        m[i] = d_prev
+    for i in range(n - 3, 0, -1):
+        m[i] -= work[i] * m[i + 1]
+
+
 @njit(cache=True, inline="always")
 def spline_floor(t, P):
     """Floor motion from a cubic spline of acceleration on a uniform grid, integrated exactly (C2 in time).
