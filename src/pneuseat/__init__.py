@@ -23,7 +23,7 @@ from .solve.options import SolverOptions
 from .solve.result import SIGNALS, Result
 from .transmissibility import DwellOptions, Transmissibility, transmissibility
 
-#: Names loaded on first use: they pull in scipy.signal (about 0.6 s), which a plain simulation does not need.
+#: Names loaded on first use: their modules (and the modules they import) are not needed by a plain simulation.
 _LAZY = {
     "Evaluation": "study.evaluate",
     "evaluate": "study.evaluate",

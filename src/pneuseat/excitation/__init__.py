@@ -211,8 +211,8 @@ class Tabulated:
 def natural_spline_curvatures(a: np.ndarray, h: float) -> np.ndarray:
     """The second derivatives M_i at the knots of the natural cubic spline through ``a`` on a uniform grid of step
     ``h`` (M_0 = M_(n-1) = 0): the tridiagonal system M_(i-1) + 4 M_i + M_(i+1) = 6 (a_(i+1) - 2 a_i + a_(i-1)) / h^2,
-    diagonally dominant, solved by elimination in O(n) (tests/unit/test_excitation.py compares it with
-    scipy.interpolate.CubicSpline; scipy.interpolate itself takes about 0.5 s to import)."""
+    diagonally dominant, solved by elimination in O(n). tests/unit/test_excitation.py compares it with
+    scipy.interpolate.CubicSpline, which a run does not import (docs/design.md, "Dependencies")."""
     a = np.ascontiguousarray(a, dtype=float)
     m = np.zeros(a.size)
     if a.size:
