@@ -1,11 +1,11 @@
 """Digital IIR filters as the weighting needs them: second-order sections applied chunk by chunk, a one-pole
 smoother, the bilinear transform of a section and the grouping of zeros and poles into sections.
 
-Why not :mod:`scipy.signal`: importing it takes 1.2-1.5 s on this kind of machine (it imports scipy.stats,
-optimize, interpolate, sparse, spatial and ndimage, and parses their docstrings), paid by every process that
-weights an acceleration once: each command, and each worker process of ``tune``, ``fit`` and the sweeps
-(benchmarks/README.md, "The tuning row"). The four operations here are a few lines each; tests compare every one
-with :mod:`scipy.signal` (``tests/unit/test_iir.py``).
+Why not :mod:`scipy.signal`: importing it imports scipy.stats, optimize, interpolate, sparse, spatial and ndimage
+and parses their docstrings, paid by every process that weights an acceleration once: each command, and each
+worker process of ``tune``, ``fit`` and the sweeps (measured by ``benchmarks/first_run_row.py``;
+benchmarks/README.md, "A fresh process's first run"). The four operations here are a few lines each; tests
+compare every one with :mod:`scipy.signal` (``tests/unit/test_iir.py``).
 
 * :func:`sosfilt` ``(sos, x, zi) -> (y, zf)``: the cascade of sections ``sos`` (scipy's layout, rows
   ``[b0, b1, b2, 1, a1, a2]``) in transposed direct form II, state ``zi`` of shape (n_sections, 2) as scipy's
